@@ -36,6 +36,25 @@ def test_prediction_against_y1(record):
     np.testing.assert_allclose(gain[[0, 8, 16]], [7.30, 4.14, 3.87], atol=0.1)
 
 
+def test_landings_are_plastic_in_the_liquid(record):
+    """docs/run.md, "The transport law": the impact Stokes number of the landings stays at or
+    below about St_c = 10 (no rebound) over Fig. 7's amplitudes; largest 10.6 at x = 8.5-9."""
+    pts = record.points()
+    st = np.array([p["impact_stokes_max"] for p in pts])
+    x = np.array([p["x"] for p in pts])
+    assert st.max() == pytest.approx(10.6, abs=0.05)
+    assert x[st.argmax()] in (8.5, 9.0)
+    assert st[x <= 6.5].max() == pytest.approx(5.3, abs=0.05)
+    table = [2, 3, 4, 5, 6, 6.5, 7, 8, 9, 10]
+    k = [int(np.flatnonzero(x == xi)[0]) for xi in table]
+    speed = [pts[i]["landing_speed"] for i in k]
+    np.testing.assert_allclose(
+        speed, [0.052, 0.136, 0.183, 0.189, 0.141, 0.121, 0.239, 0.358, 0.379, 0.331], atol=5e-4
+    )
+    want = [1.5, 3.8, 5.1, 5.3, 3.9, 3.4, 6.7, 10.0, 10.6, 9.3]
+    np.testing.assert_allclose(st[k], want, atol=0.05)
+
+
 def test_acoustic_state_and_mechanism(record):
     st = record.acoustics.state
     assert st.acoustic_power == pytest.approx(225.0)

@@ -140,7 +140,8 @@ class RunRecord(Record):
     sweeps: tuple[Sweep, ...]
 
     def points(self) -> list[dict[str, float]]:
-        """Per operating point: x, amplitude, η both ways, the gain and y1, y2 [%]."""
+        """Per operating point: x, amplitude, η both ways, the gain and y1, y2 [%], the bed's
+        landing speed [m/s] and the largest impact Stokes number of its classes [-]."""
         return [
             {
                 "x": float(x),
@@ -151,6 +152,8 @@ class RunRecord(Record):
                 "gain_se": float(se),
                 "study_without": float(s0),
                 "study_with": float(s1),
+                "landing_speed": self.screen.motion(float(a)).landing_speed,
+                "impact_stokes_max": float(self.screen.impact_stokes(float(a)).max()),
             }
             for x, a, e0, e1, se, s0, s1 in zip(
                 self.x, self.amplitude, self.without, self.with_ultrasound, self.gain_se,

@@ -7,7 +7,9 @@ class i (size d_i, particle density ρ_i), with the no-ultrasound constants c_D,
 
 - transport speed u and landings per second ν_L = n_L u from the deck's motion by the case's
   transport law (``kinetic.transport.TRANSPORT_LAWS``: the no-slip hop, or the point mass
-  that also slides with friction μ; Sloot & Kruyt 1996, no fitted constant);
+  that also slides with friction μ; Sloot & Kruyt 1996, no fitted constant); both land the
+  bed plastically, and each point reports the impact Stokes number of each class's landings
+  in the liquid (``kinetic.impact``: no rebound below St ≈ 10);
 - bed depth H = W/(ρ_b u B), the pulp layer's solids concentration ρ_b = φ ρ̄_s
   (``kinetic.deck.bed_depth``; Soldinger 2002);
 - floc fraction of the fines X = X₀ exp(−χ E_v/E_b) and the pulp's relative viscosity
@@ -71,6 +73,7 @@ from sonoscreen.screening.kinetic.deck import (
     bed_depth,
     gaudin_probability,
 )
+from sonoscreen.screening.kinetic.impact import impact_stokes_number
 from sonoscreen.screening.kinetic.transport import DECK_FRICTION, TRANSPORT_LAWS, deck_motion
 from sonoscreen.screening.ultrasound import (
     FLOC_BREAKUP_ENERGY,
@@ -210,6 +213,13 @@ class WetScreen(Record):
             **params,
         )
 
+    def impact_stokes(self, amplitude: float) -> np.ndarray:
+        """St = ρ_i v_L d_i/(9 μ_l) of each class's landings at amplitude ``amplitude`` [m]
+        (``kinetic.impact``; the liquid's viscosity: the gap at impact is thinner than the
+        fines, so the pulp's apparent viscosity does not act there) [-]."""
+        v = self.motion(amplitude).landing_speed
+        return impact_stokes_number(self.sizes, self.densities, v, self.liquid_viscosity)
+
     def deck_feed(self) -> DeckFeed:
         return DeckFeed(self.length, self.sections, self.sizes, self.feed, self.aperture)
 
@@ -254,6 +264,7 @@ class ScreenPoint(Record):
     D: np.ndarray  #: [m²/s] per class
     V: np.ndarray  #: [m/s]
     kappa: np.ndarray  #: [m/s]
+    impact_stokes: np.ndarray  #: St of each class's landings in the liquid [-] (``impact``)
     kinetic: KineticResult  #: the free particles' passage along the deck
     partition: np.ndarray  #: to oversize per class, flocs included [-]
     passed: np.ndarray  #: solids passed per section and class, flocs included [kg/s]
@@ -308,6 +319,7 @@ def operating_point(
         D=diff,
         V=v,
         kappa=kappa,
+        impact_stokes=screen.impact_stokes(amplitude),
         kinetic=kin,
         partition=partition,
         passed=passed,

@@ -43,6 +43,7 @@ class DeckMotion(Record):
     speed: float  #: mean transport speed along the deck [m/s]
     hop_length: float  #: mean distance moved per deck cycle, u/f [m]
     trials_per_length: float  #: landings (presentations to the mesh) per metre of deck [1/m]
+    landing_speed: float  #: mean normal speed of a landing relative to the deck [m/s]
     frequency: float  #: deck frequency [Hz]
     reference: str
 
@@ -122,7 +123,8 @@ def transport_speed(
     Returns
     -------
     DeckMotion
-        Throw number, take-off phase, mean flight, speed, hop length and landings per metre.
+        Throw number, take-off phase, mean flight, speed, hop length, landings per metre and
+        their mean normal speed relative to the deck, A ω sin β |cos θ_s − (θ₁ − θ_s)/Γ − cos θ₁|.
 
     Notes
     -----
@@ -170,7 +172,7 @@ def _hops(a: float, f: float, beta: float, alpha: float, flights: int) -> DeckMo
     # march flight by flight; stop at the first state (take-off phase mod 2π) seen before:
     # the motion is then periodic and the average over one period is exact
     seen = {round(theta0 % (2.0 * math.pi), 10): 0}
-    cum = [(0.0, 0.0, 0.0)]  # distance [m], phase elapsed, phase in flight [rad]
+    cum = [(0.0, 0.0, 0.0, 0.0)]  # distance [m], phase elapsed, in flight [rad], Σ landing speed
     theta_s = theta0
     first = 0
     for n in range(1, 2 * flights + 1):
@@ -178,13 +180,15 @@ def _hops(a: float, f: float, beta: float, alpha: float, flights: int) -> DeckMo
         tau = (theta1 - theta_s) / omega
         dx = along * omega * math.cos(theta_s) * tau + 0.5 * GRAVITY * math.sin(alpha) * tau**2
         start = theta_s
+        # normal speed of the landing relative to the deck: A ω sin β times the residual's slope
+        hit = abs(math.cos(theta_s) - (theta1 - theta_s) / gamma - math.cos(theta1))
         if math.sin(theta1) > 1.0 / gamma:
             theta_s = theta1
         else:
             theta_s = theta0 + 2.0 * math.pi * math.ceil((theta1 - theta0) / (2.0 * math.pi))
             dx += along * (math.sin(theta0) - math.sin(theta1))
-        d0, p0, f0 = cum[-1]
-        cum.append((d0 + dx, p0 + theta_s - start, f0 + theta1 - start))
+        d0, p0, f0, h0 = cum[-1]
+        cum.append((d0 + dx, p0 + theta_s - start, f0 + theta1 - start, h0 + hit))
         key = round(theta_s % (2.0 * math.pi), 10)
         if key in seen:
             first = seen[key]
@@ -192,7 +196,7 @@ def _hops(a: float, f: float, beta: float, alpha: float, flights: int) -> DeckMo
         seen[key] = n
     else:
         first = flights
-    dist, phase, flown = (cum[-1][i] - cum[first][i] for i in range(3))
+    dist, phase, flown, hits = (cum[-1][i] - cum[first][i] for i in range(4))
     count = len(cum) - 1 - first
     speed = dist * omega / phase
     return DeckMotion(
@@ -202,6 +206,7 @@ def _hops(a: float, f: float, beta: float, alpha: float, flights: int) -> DeckMo
         speed=speed,
         hop_length=speed / f,
         trials_per_length=count / dist,
+        landing_speed=a * omega * math.sin(beta) * hits / count,
         frequency=f,
         reference="Sloot & Kruyt 1996, Powder Technol. 87:203-210; Mehta & Luck 1990, "
         "PRL 65:393-396",

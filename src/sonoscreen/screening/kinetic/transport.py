@@ -336,6 +336,8 @@ def _sliding(a, f, beta, alpha, mu, steps, cycles) -> DeckMotion:
         speed=speed,
         hop_length=speed / f,
         trials_per_length=count * omega / (phase * speed) if speed > 0.0 else math.inf,
+        # the normal motion, plastic landings included, is the hop's whatever the friction
+        landing_speed=transport_speed(a, f, beta, alpha).landing_speed,
         frequency=f,
         reference="Sloot & Kruyt 1996, Powder Technol. 87:203-210 (rest, slide and flight "
         "phases of a point mass; Coulomb friction through the plastic landing)",
