@@ -77,8 +77,10 @@ def test_missing_fraction_and_no_fines_are_refused():
         build(_case({"fraction": 0.5, "below": "1 mm"}))
 
 
-def test_a_periodic_patch_refuses_flocs():
+def test_a_periodic_patch_takes_flocs():
+    """(Refused before the patch's refeed fed floc spheres back as free ore spheres:
+    tests/physics/test_patch_flocs.py.)"""
     raw = read_toml(Path(__file__).resolve().parents[2] / "examples" / "screen_patch_dry.toml")
     validate_config(ScreenCase, {**raw, "flocs": {"enabled": False}}, source="patch")
-    with pytest.raises(ConfigError, match=r"flocs: not on a periodic patch"):
-        validate_config(ScreenCase, {**raw, "flocs": FLOCS}, source="patch + flocs")
+    case = validate_config(ScreenCase, {**raw, "flocs": FLOCS}, source="patch + flocs")
+    assert case.flocs.enabled and case.patch is not None

@@ -107,6 +107,9 @@ def screen(
         if case.patch is not None:
             with atomic_output_file(out / "passage_rates.csv") as tmp:
                 tmp.write_text(record.passage_table(), encoding="utf-8")
+            if record.flocs is not None:  # the fines' bound fraction vs time
+                with atomic_output_file(out / "floc_fraction.csv") as tmp:
+                    tmp.write_text(record.floc_table(), encoding="utf-8")
     if json_out:
         print_json(payload)
         return

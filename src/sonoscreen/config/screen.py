@@ -305,11 +305,6 @@ class ScreenCase(ConfigModel):
         for key in ("walls", "sinks"):
             if key in self.model_fields_set:
                 raise ValueError(f"{key}: a periodic patch has no walls and no discharge end")
-        if self.flocs is not None and self.flocs.enabled:
-            raise ValueError(
-                "flocs: not on a periodic patch (its refeed puts single spheres back); "
-                "allowed on a whole deck, or enabled = false"
-            )
         if self.patch.position is not None and self.patch.position > self.deck.length:
             raise ValueError(
                 f"patch.position: {self.patch.position:g} m is outside the allowed range "

@@ -3,7 +3,9 @@
 A periodic patch of a screen deck (``scenario.patch_build``) keeps its bed steady so: each
 particle that passes the deck (the ``undersize`` sink) is fed again with a new id (the ledger
 holds both: removed by the sink, then fed by source len(feeds) + r for refeed r), with its
-diameter, density, class, material and mass, in a band over the bed's top. The population
+diameter, density, class, material and mass, in a band over the bed's top; a refeed with a
+``material`` feeds it again as that material instead (a patch with flocs feeds the floc spheres
+it takes back as free spheres of the ore: ``scenario.patch_build``). The population
 event (``dem.population.population_event``) queues the removed particles in the ledger
 (``Ledger.pending``, part of checkpoints) and places the queue, oldest first; a particle that
 finds no place in ``attempts`` tries waits for the next event. The draws of queue entry i at
@@ -29,7 +31,8 @@ class Refeed:
     Each particle is placed, by random sequential addition without overlap, with its centre in
     x, y ∈ [lo, hi] (a periodic patch: the whole box) and z ∈ [top, top + band], ``top`` [m]
     the highest centre of the particles above z = ``floor`` (``floor`` itself if none); never
-    above ``ceiling`` (the band is cut there). Starts with ``velocity`` [m/s].
+    above ``ceiling`` (the band is cut there). Starts with ``velocity`` [m/s]. ``material``:
+    the material it is fed again as (index in the system's materials); None: its own.
     """
 
     sink: int
@@ -40,6 +43,7 @@ class Refeed:
     ceiling: float = math.inf
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
     attempts: int = 200
+    material: int | None = None
 
     def __post_init__(self) -> None:
         check_range("refeed.sink", self.sink, 0)
@@ -50,6 +54,8 @@ class Refeed:
         check_range("refeed.ceiling", self.ceiling, self.floor, low_open=True, unit="m")
         check_range("refeed.attempts", self.attempts, 1, 100_000)
         _vec("refeed.velocity", self.velocity)
+        if self.material is not None:
+            check_range("refeed.material", self.material, 0)
 
     def region(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The band's box (lo, hi) [m] over the particles at ``pos``."""
@@ -78,8 +84,9 @@ def place_pending(ctx, pos, rad, new) -> None:
         x = find_place(ctx, rng, lo, hi, r, refeed.attempts, pos, rad)
         if x is None:
             continue  # no place: it waits for the next event
+        material = int(q["material"][i]) if refeed.material is None else refeed.material
         add_particle(ctx, new, pos, rad, x, refeed.velocity, r, float(led.mass[rows[i]]),
-                     int(q["material"][i]), int(led.size_class[rows[i]]), float(q["tag"][i]),
+                     material, int(led.size_class[rows[i]]), float(q["tag"][i]),
                      len(pop.feeds) + r_index)  # fmt: skip
         placed[i] = True
     led.pending = {key: v[~placed] for key, v in q.items()}

@@ -13,6 +13,11 @@ rule and the cavitation dose (``scenario.screen_build.build`` calls :func:`floc_
   ``dem.cohesion.Dose`` with the section's E_b; the body forces of the wet sections are then
   taken from the same ``dem.wet.wet_medium`` (the sound field is computed once).
 
+On a periodic patch (``scenario.patch_build``) ``deck`` is the case's whole deck laid in the
+patch's frame (angle 0, its upper edge at x = −``position``) and ``gravity`` the patch's tilted
+one: the Dose's u = x + position is the whole deck's distance down the slope, so the patch's
+spheres absorb the whole deck's p at the patch's place.
+
 Off (no section, or ``enabled = false``): None, and the run is the one without flocs bit for bit.
 """
 
@@ -38,6 +43,8 @@ class FlocSetup:
     dose: object  #: ``dem.cohesion.Dose`` or None (no ultrasound, or no break-up)
     body: object  #: the wet body forces (None: ``body_of``'s)
     cohesion: float  #: k_c [J/m³]
+    breakup_energy: float = 0.0  #: E_b of the section [J/m³]
+    medium: object = None  #: the ``dem.wet.WetMedium`` of the dose (None: no dose)
 
 
 def fines_mean_diameter(template, below: float) -> float:
@@ -62,19 +69,26 @@ def cohesion_for(work_of_adhesion: float, e_star: float, r_star: float) -> float
                   xtol=1e-12 * guess)  # fmt: skip
 
 
-def floc_setup(case, deck, template, r_max: float, ore, wall, pairs, model) -> FlocSetup | None:
-    """The floc parts of ``case`` (module docstring); None when it has none."""
-    from sonoscreen.contact.effective import effective_modulus
+def deck_dose(power_density, breakup_energy: float, deck):
+    """The ``dem.cohesion.Dose`` of p [W/m³] tabulated along ``deck`` (its upper edge, angle
+    and length: u the distance down its slope), at E_b [J/m³]."""
     from sonoscreen.dem.cohesion import Dose
+
+    length = deck.length if math.isfinite(deck.length) else 1.0
+    return Dose(tuple(power_density), breakup_energy, tuple(deck.origin), deck.angle, length)
+
+
+def floc_setup(case, deck, template, r_max: float, ore, wall, pairs, model,
+               gravity=None) -> FlocSetup | None:  # fmt: skip
+    """The floc parts of ``case`` (module docstring); None when it has none. ``gravity``
+    [m/s²] of the wet body (default (0, 0, −g))."""
+    from sonoscreen.contact.effective import effective_modulus
     from sonoscreen.dem.flocs import FlocRule
     from sonoscreen.dem.materials import Material, MaterialPair
 
     sec = case.flocs
     if sec is None or not sec.enabled:
         return None
-    if case.patch is not None:
-        raise InputError("flocs", "not on a periodic patch yet (its refeed re-feeds single "
-                         "spheres): use a whole deck")  # fmt: skip
     x0 = sec.fraction
     if x0 is None:
         x0 = case.pulp.floc_fraction if case.pulp is not None else 0.0
@@ -91,25 +105,26 @@ def floc_setup(case, deck, template, r_max: float, ore, wall, pairs, model) -> F
                           cc.normal_stiffness, k_c if b == "floc" else 0.0)
              for b in ("floc", "ore", "wall")]  # fmt: skip
     rule = FlocRule(x0, below, sec.spheres, 2, k_c, e_star)
-    dose, body = None, None
+    dose, body, medium = None, None, None
     us = case.ultrasound
     if us is not None and us.enabled and us.breakup:
-        medium = _medium(case, deck, template, r_max)
+        medium = _medium(case, deck, template, r_max, gravity)
         ac = medium.acoustics
         p = np.where(ac.collapse_rate > 0.0, 2.0 * ac.attenuation * ac.intensity, 0.0)
-        length = deck.length if math.isfinite(deck.length) else 1.0
-        dose = Dose(tuple(p), sec.breakup_energy, tuple(deck.origin), deck.angle, length)
+        dose = deck_dose(p, sec.breakup_energy, deck)
         body = medium.body
     return FlocSetup(replace(template, floc=rule), [ore, wall, floc], [*pairs, *extra],
-                     replace(model, cohesion="sjkr"), dose, body, k_c)  # fmt: skip
+                     replace(model, cohesion="sjkr"), dose, body, k_c, sec.breakup_energy,
+                     medium)  # fmt: skip
 
 
-def _medium(case, deck, template, r_max):
+def _medium(case, deck, template, r_max, gravity=None):
     """``dem.wet.wet_medium`` of the case, as ``screen_build.body_of`` asks for its body."""
     from sonoscreen.dem.wet import wet_medium
     from sonoscreen.scenario.screen_build import wet_classes
 
     bounds, fractions = wet_classes(template)
-    return wet_medium(case.pulp, case.ultrasound, deck, gravity=(0.0, 0.0, -case.gravity),
+    gravity = (0.0, 0.0, -case.gravity) if gravity is None else tuple(gravity)
+    return wet_medium(case.pulp, case.ultrasound, deck, gravity=gravity,
                       largest_radius=r_max, size_edges=bounds,
                       mass_fractions=fractions)  # fmt: skip

@@ -19,7 +19,10 @@ size class the continuum models take (``screening.calibrate.PassageRates``):
 - the oversize grains that passed (diameter above the aperture, taken by the undersize sink
   over the whole run: ``scenario.screen.oversize_passed``) and the agitation's largest kick
   against the contacts (``kick``, ``scenario.screen_build.kick_resolution``);
-- the run's speed: particle-steps per second and simulated seconds per wall hour.
+- the run's speed: particle-steps per second and simulated seconds per wall hour;
+- with ``[flocs]`` (``flocs``, ``scenario.patch_flocs``): the bound fraction X(t) of the fines
+  at the meter's samples, the first-order break-up rate k_b with its error, the continuum's
+  k = p/E_b at the patch's dose rate, and the passage rates of the free (ore) spheres alone.
 
 ``passage_table`` gives the rates as the CSV rows ``screening.calibrate.read_passage_rates``
 reads, with the deck amplitude and H₉₅ as its header comments.
@@ -57,13 +60,20 @@ class PatchRun(Record):
     speed: dict
     oversize_passed: dict  #: grains larger than the aperture the undersize sink took
     kick: dict | None  #: ``screen_build.kick_resolution`` (None: no agitation)
+    flocs: dict | None = None  #: ``scenario.patch_flocs.floc_kinetics`` (None: no flocs)
 
     def summary(self) -> dict[str, Any]:
         """What ``sonoscreen screen --json`` prints for a patch besides the inputs."""
         d = self.to_dict()
         keep = ("step", "time", "time_step", "area", "position", "class_diameters", "ledger",
-                "passage", "bed", "oversize_passed", "kick", "speed")  # fmt: skip
+                "passage", "bed", "oversize_passed", "kick", "speed", "flocs")  # fmt: skip
         return {k: d[k] for k in keep}
+
+    def floc_table(self) -> str:
+        """X(t) of the fines as CSV (``scenario.patch_flocs.floc_table``); flocs only."""
+        from sonoscreen.scenario.patch_flocs import floc_table
+
+        return floc_table(self.flocs)
 
     def passage_table(self) -> str:
         """The passage rates as CSV (``screening.calibrate.RATE_COLUMNS``), classes coarse to
@@ -112,15 +122,19 @@ def _ledger(ctx, n_classes: int, n_feeds: int) -> dict:
     return rows
 
 
-def _rates(ctx, meter, nc: int, window_start: int) -> dict:
-    """λ_i, their errors and the counts behind them (module docstring)."""
+def passage_rates(ctx, meter, nc: int, window_start: int, series=None, rows=None) -> dict:
+    """λ_i, their errors and the counts behind them (module docstring); ``series`` (samples,
+    classes) counts over the panel (default the meter's) and ``rows`` a mask of the ledger's
+    rows that count as passed (default all): the rate of a subset of the spheres."""
     led, dt = ctx.ledger, ctx.dt
     steps = meter.series_step
     keep = steps >= window_start
-    steps, series = steps[keep], meter.series[keep].astype(float)
+    series = meter.series if series is None else series
+    steps, series = steps[keep], series[keep].astype(float)
     s0, s1 = (int(steps[0]), ctx.step) if steps.size else (ctx.step, ctx.step)
     span = (s1 - s0) * dt
-    passed = (led.sink == 0) & (led.removed_step > s0) & (led.removed_step <= s1)
+    sel = (led.sink == 0) if rows is None else (led.sink == 0) & rows
+    passed = sel & (led.removed_step > s0) & (led.removed_step <= s1)
     n = np.bincount(led.size_class[passed], minlength=nc)[:nc]
     mean = series.mean(axis=0) if steps.size else np.zeros(nc)
     exposure = mean * span
@@ -135,7 +149,7 @@ def _rates(ctx, meter, nc: int, window_start: int) -> dict:
         for b in range(BLOCKS):
             a, z = bounds[b], bounds[b + 1]
             m = series[edges[b] : edges[b + 1]].mean(axis=0)
-            got = (led.sink == 0) & (led.removed_step > a) & (led.removed_step <= z)
+            got = sel & (led.removed_step > a) & (led.removed_step <= z)
             nb = np.bincount(led.size_class[got], minlength=nc)[:nc]
             with np.errstate(divide="ignore", invalid="ignore"):
                 per.append(np.where(m > 0, nb / (m * (z - a) * dt), np.nan))
@@ -193,6 +207,7 @@ def _bed(setup, meter, ctx, nc: int) -> dict:
 
 def measure_patch(case, setup, ctx, meter, wall, setup_seconds, first_step) -> PatchRun:
     """The record of a finished (or stopped) patch run."""
+    from sonoscreen.scenario.patch_flocs import floc_kinetics
     from sonoscreen.scenario.screen import (
         class_diameters,
         measure_speed,
@@ -220,7 +235,7 @@ def measure_patch(case, setup, ctx, meter, wall, setup_seconds, first_step) -> P
         amplitude=case.vibration.amplitude,
         class_diameters=diam,
         ledger=_ledger(ctx, nc, n_feeds),
-        passage=_rates(ctx, meter, nc, window),
+        passage=passage_rates(ctx, meter, nc, window),
         bed=_bed(setup, meter, ctx, nc),
         stratification=strat,
         speed=speed,
@@ -228,4 +243,5 @@ def measure_patch(case, setup, ctx, meter, wall, setup_seconds, first_step) -> P
             meter, ctx.ledger, ctx.ledger.sink == 0, case.deck.aperture, nc
         ),
         kick=setup.kick,
+        flocs=None if setup.flocs is None else floc_kinetics(setup, ctx, meter, nc, window),
     )

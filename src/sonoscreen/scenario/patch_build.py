@@ -21,6 +21,13 @@ y ∈ [−n_v p_v/2, n_v p_v/2), so the lattice repeats exactly across the perio
 - **Refeed** (``dem.refeed.Refeed``): each undersize (and escaped) particle is fed again, the
   same sphere, in a band 4 r_max high over the bed's highest centre: the bed stays at N₀ (less
   the queue).
+- **Flocs** (``[flocs]``, ``scenario.floc_build``): the initial fill forms flocs by the case's
+  ``FlocRule`` (X₀ of the fine spheres, their members of the cohesive material ``floc``), and
+  the refeed feeds every sphere it takes back as a free sphere of the ore (``Refeed.material``:
+  no re-flocculation), so the bed's mass and size distribution stay steady while the bound
+  fraction of its fines falls; the cavitation dose is the whole deck's at ``position``
+  (``floc_setup`` with the whole deck laid in this frame). The meter is then
+  ``dem.floc_meter.FlocMeter`` (the bound fraction of the fines at its samples).
 - **Wet pulp and ultrasound**: the body forces of ``dem.wet.body_forces`` placed by the case's
   whole deck laid in this frame (angle 0, its upper edge at x = −``position``): the patch sees
   the water flow, its drainage through the panel and the sound at the distance ``position``
@@ -98,6 +105,10 @@ class PatchSetup:
     gravity: tuple  #: in the patch's frame [m/s²]
     #: ``scenario.screen_build.kick_resolution`` (None: no agitation)
     kick: dict | None = None
+    #: the meter's class (``ScreenMeter``'s arguments): ``dem.floc_meter.FlocMeter`` with the
+    #: floc material and the fines' bound for a patch with flocs; None: ``ScreenMeter``
+    meter: object = None
+    flocs: object = None  #: ``scenario.floc_build.FlocSetup`` (None: no flocs)
 
 
 def _decks(case: ScreenCase, position: float):
@@ -115,6 +126,7 @@ def build_patch(case: ScreenCase) -> PatchSetup:
     from sonoscreen.dem.population import BoxSink, DeckSink, Population
     from sonoscreen.dem.refeed import Refeed
     from sonoscreen.dem.state import Domain
+    from sonoscreen.scenario.floc_build import floc_setup
 
     p, d, f = case.patch, case.deck, case.feed
     position = 0.5 * d.length if p.position is None else p.position
@@ -148,7 +160,6 @@ def build_patch(case: ScreenCase) -> PatchSetup:
     hi = (length, 0.5 * width, base + fill)
     template = feed_template(case, lo, hi)
     state = first_particle(case, template, 0.5 * (np.array(lo) + np.array(hi)))
-    feeds = (replace(template, count=n0 - 1, largest_first=True),) if n0 > 1 else ()
     z_under = -d.thickness - stroke - 2.0 * r_max
     layer = case.pulp.depth if case.pulp is not None else 0.0  # the water layer over the deck
     top = max(hi[2], layer) + 20.0 * r_max
@@ -159,21 +170,35 @@ def build_patch(case: ScreenCase) -> PatchSetup:
         DeckSink(PATCH_SINKS[0], deck),
         BoxSink(PATCH_SINKS[1], *box, inside=False),
     )
-    refeed = Refeed(0, (0.0, -0.5 * width), (length, 0.5 * width), floor=0.0, band=4.0 * r_max,
-                    ceiling=top - 2.0 * r_max, velocity=tuple(f.velocity),
-                    attempts=f.attempts)  # fmt: skip
-    refeeds = (refeed, replace(refeed, sink=1))  # what escaped returns to the bed too
     alpha = d.angle
     gravity = (case.gravity * math.sin(alpha), 0.0, -case.gravity * math.cos(alpha))
-    body = body_of(case, whole, template, r_max, gravity)
     ore, wall, pairs, model = contacts_of(case, template)
+    materials, dose, body, meter = [ore, wall], None, None, None
+    flocs = floc_setup(case, whole, template, r_max, ore, wall, pairs, model, gravity)
+    if flocs is not None:  # the fill's fines in flocs, fed again as free ore spheres
+        from functools import partial
+
+        from sonoscreen.dem.floc_meter import FlocMeter
+
+        template, materials, pairs = flocs.template, flocs.materials, flocs.pairs
+        model, dose, body = flocs.model, flocs.dose, flocs.body
+        meter = partial(FlocMeter, floc_material=template.floc.material,
+                        below=template.floc.below)  # fmt: skip
+    if body is None:
+        body = body_of(case, whole, template, r_max, gravity)
+    feeds = (replace(template, count=n0 - 1, largest_first=True),) if n0 > 1 else ()
+    refeed = Refeed(0, (0.0, -0.5 * width), (length, 0.5 * width), floor=0.0, band=4.0 * r_max,
+                    ceiling=top - 2.0 * r_max, velocity=tuple(f.velocity), attempts=f.attempts,
+                    material=None if flocs is None else 0)  # fmt: skip
+    refeeds = (refeed, replace(refeed, sink=1))  # what escaped returns to the bed too
     interval = case.event_interval
 
     def system_of(fs):
-        return System(state, Domain(box_lo, box_hi, (True, True, False)), [ore, wall], pairs,
+        return System(state, Domain(box_lo, box_hi, (True, True, False)), materials, pairs,
                       walls=[deck], contact_model=model, body=body, wall_geometry=deck_walls,
-                      skin=skin, population=Population(fs, sinks, interval, case.seed,
-                                                       refeeds=refeeds))  # fmt: skip
+                      skin=skin, dose=dose,
+                      population=Population(fs, sinks, interval, case.seed,
+                                            refeeds=refeeds))  # fmt: skip
 
     integrator = time_step_of(case, system_of((replace(template, count=1),)), body, template)
     dt = integrator.dt
@@ -187,4 +212,5 @@ def build_patch(case: ScreenCase) -> PatchSetup:
     system = system_of(feeds)
     kick = kick_resolution(case, system, template, largest_kick(body, template), dt)
     return PatchSetup(system, integrator, view, steps, dt, n0, mean_mass,
-                      template.class_probabilities(), area, position, gravity, kick)  # fmt: skip
+                      template.class_probabilities(), area, position, gravity, kick, meter,
+                      flocs)  # fmt: skip

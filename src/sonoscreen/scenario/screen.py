@@ -173,7 +173,7 @@ def run(
             ctx = Context(system, integrator, threads or case.threads)
         setup_seconds = time.perf_counter() - t0
         m = case.measure
-        meter = ScreenMeter(
+        meter = (getattr(setup, "meter", None) or ScreenMeter)(  # a patch's flocs: FlocMeter
             setup.deck, len(case.feed.classes), interval,
             _steps(m.bed_every, dt, interval), math.ceil(m.average_from / dt),
             setup.deck.length if case.patch else m.section_length,
