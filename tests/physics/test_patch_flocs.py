@@ -254,6 +254,20 @@ def test_the_patch_dose_is_the_whole_decks_at_its_position():
     np.testing.assert_allclose(b, expect, rtol=1e-12)
 
 
+def test_the_continuum_doses_of_a_linear_table():
+    """p(u) = p₀ (1 − u/L) along a deck of length L: a parcel at speed U has absorbed
+    p₀ (x − x²/(2L))/U at x (exact for the trapezoids of a linear table), and the patch's
+    mean p over [x, x + ℓ] is p₀ (1 − (x + ℓ/2)/L)."""
+    from sonoscreen.scenario.patch_flocs import arrival_dose, dose_rate
+
+    p0, length, speed, x, ell = 2e6, 1.0, 0.25, 0.3, 0.02
+    dose = Dose(tuple(p0 * (1.0 - np.linspace(0.0, 1.0, 11))), E_B, length=length)
+    expect = p0 * (x - x * x / (2 * length)) / speed
+    assert arrival_dose(dose, x, speed) == pytest.approx(expect, rel=1e-12)
+    assert dose_rate(dose, x, ell) == pytest.approx(p0 * (1 - (x + ell / 2) / length), rel=1e-12)
+    assert arrival_dose(None, x, speed) == 0.0 and dose_rate(None, x, ell) == 0.0
+
+
 def test_bad_refeed_and_meter_input_names_the_field():
     from sonoscreen.dem.floc_meter import FlocMeter
     from sonoscreen.dem.refeed import Refeed

@@ -195,6 +195,15 @@ def _print_patch(s: dict, out) -> None:
         ("wall time of the run (+ setup incl. compilation)", sp["wall_seconds"],
          f"s (+{sp['setup_seconds']:.3g} s)"),
     ]  # fmt: skip
+    f = s.get("flocs")
+    if f is not None and f["breakup_rate"] is not None:  # scenario.patch_flocs
+        x = f["bound_fraction"]
+        figures += [
+            ("fines bound in flocs X, start -> end", f"{x[0]:.4g} -> {x[-1]:.4g}", ""),
+            ("floc break-up rate k_b (maximum likelihood)", f"{f['breakup_rate']:.4g} +- "
+             f"{f['breakup_rate_se']:.2g}", "1/s"),
+            ("continuum rate p/E_b at the patch", f["continuum_rate"], "1/s"),
+        ]  # fmt: skip
     cols = ["class", "d [mm]", "bed", "fed again", "passed in window", "on deck",
             "rate [1/s]", "se [1/s]"]  # fmt: skip
     where = f" -> {out} (passage_rates.csv)" if out else ""

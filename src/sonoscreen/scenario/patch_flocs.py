@@ -19,8 +19,11 @@ the bonds at the rate the whole deck's sound gives at the patch's ``position``. 
 - the continuum's rate at the same place: the continuum model's law X = X₀ exp(−E_v/E_b)
   (``screening.ultrasound.floc_fraction``) for a parcel absorbing the power density p per
   volume is dX/dt = −(p/E_b) X, so k = p/E_b, with p the Dose's absorbed power averaged over
-  the patch's length; and the main job's whole-deck dose E_v = P_a/Q (``dem.wet.WetMedium``),
-  its X₀ exp(−E_v/E_b) and the time E_v/p the patch needs to absorb it;
+  the patch's length; and the main job's whole-deck dose E_v = P_a/Q (``continuum_dose``),
+  its X₀ exp(−E_v/E_b) and the time E_v/p the patch needs to absorb it; and the dose a parcel
+  carried at the water's speed U₀ from the deck's upper edge has absorbed on arriving at the
+  patch, ∫₀^position p du/U₀ (``arrival_dose``, its X₀ exp(−D/E_b) ``arrival_fraction``), and
+  on leaving the deck (``deck_dose``: P_a/Q where the pulp absorbs all the sound);
 - the passage rates of the free (ore) spheres alone (``free_passage``: the floc spheres,
   bound or broken, excluded, as ``scenario.patch.passage_rates``), beside those of all the
   spheres in ``PatchRun.passage``; the floc spheres the undersize sink took, and those of them
@@ -48,6 +51,29 @@ def dose_rate(dose, position: float, length: float) -> float:
         return float(p[0])
     u = position + np.linspace(0.0, length, 201)
     return float(np.interp(u, np.linspace(0.0, dose.length, p.size), p).mean())
+
+
+def continuum_dose(medium) -> float:
+    """E_v = P_a/Q [J/m³], the main job's dose of the pulp flow Q = Q_w/(1 − φ) (``dem.wet``),
+    of ``medium`` (``dem.wet.WetMedium``); 0 without its sound or its flow."""
+    if medium is None or medium.acoustics is None:
+        return 0.0
+    q = medium.water_rate / (1.0 - medium.solids_volume_fraction)
+    return medium.acoustics.acoustic_power / q if q > 0.0 else 0.0
+
+
+def arrival_dose(dose, position: float, speed: float) -> float:
+    """D [J/m³] a parcel carried from the deck's upper edge to ``position`` [m] at ``speed``
+    [m/s] has absorbed, ∫₀^position p(u) du / speed (trapezoids on the Dose's table refined
+    201-fold); 0 without a dose or a speed."""
+    if dose is None or not speed > 0.0:
+        return 0.0
+    p = np.asarray(dose.power_density, float)
+    if p.size == 1:
+        return float(p[0]) * position / speed
+    u = np.linspace(0.0, position, 201 * p.size)
+    v = np.interp(u, np.linspace(0.0, dose.length, p.size), p)
+    return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(u))) / speed
 
 
 def _lsq(t, bound, fines) -> dict:
@@ -79,7 +105,11 @@ def floc_kinetics(setup, ctx, meter, nc: int, window_start: int) -> dict:
     floc_rows = meter.material[led.id] == rule.material
     p = dose_rate(setup.system.dose, setup.position, setup.deck.length)
     eb = setup.system.dose.breakup_energy if setup.system.dose is not None else fl.breakup_energy
-    e_v = fl.medium.energy_dose if fl.medium is not None else 0.0
+    e_v = continuum_dose(fl.medium)
+    dose = setup.system.dose
+    speed = fl.medium.velocity if fl.medium is not None else 0.0
+    d_arrive = arrival_dose(dose, setup.position, speed)
+    d_deck = arrival_dose(dose, dose.length, speed) if dose is not None else 0.0
     free = passage_rates(ctx, meter, nc, window_start, meter.free_series,
                          meter.material[led.id] == meter.ore_material)  # fmt: skip
     return {
@@ -109,6 +139,10 @@ def floc_kinetics(setup, ctx, meter, nc: int, window_start: int) -> dict:
         "continuum_dose": e_v,
         "continuum_fraction": rule.fraction * math.exp(-e_v / eb),
         "time_for_continuum_dose": e_v / p if p > 0 else None,
+        "water_speed": speed,
+        "arrival_dose": d_arrive,
+        "arrival_fraction": rule.fraction * math.exp(-d_arrive / eb),
+        "deck_dose": d_deck,
         "free_passage": free,
     }
 
