@@ -7,7 +7,7 @@ its two opposite edges, plus 2r), 4.08 mm here: no whole floc fits an aperture.
 - the ledger is exact per class, by number and mass (fed = undersize + escaped + in the
   system), and a run stopped at step 2000 and resumed from its checkpoint is the whole run bit
   for bit (state, ledger and the flocs' measurements);
-- without a dose the bonds (work of adhesion 3 J/m², a pull-off of ~35 fine spheres' weight)
+- without a dose the bonds (work of adhesion 3 J/m², a pull-off of ~42 fine spheres' weights)
   hold: no break-up event, no floc sphere passes, none goes through the deck bound;
 - a dose with E_b = 10³⁰ J/m³ (its bond factor exp(−D/E_b) is 1 to the last bit) gives the run
   without a dose bit for bit;
