@@ -1,6 +1,6 @@
-"""The order of the particles in memory: two orders of the neighbour-list cells (Morton and
-slabs), the permutation that sorts the particles by the better one, and how local a half list
-is.
+"""The order of the particles in memory: three orders of the neighbour-list cells (Morton,
+slabs, slabs cut into bands), the permutation that sorts the particles by the best one, and how
+local a half list is.
 
 The force pass reads, for each particle i, the data of its partners j (positions, velocities,
 spins, radii, masses, force rows). When the partners of i lie far from i in the arrays, each
@@ -16,9 +16,16 @@ Travesset, *J. Comput. Phys.* 227, 5342 (2008) with a Hilbert curve). Two keys:
   the one with the fewest fastest; a partner lies at most about one slab away (the particles
   of one cell layer across the slowest axis), so where a slab holds fewer than ``WINDOW``
   particles almost every pair is near (1.3 % on that bed), and beyond it a third of the pairs
-  are far.
+  are far;
+- bands: the slabs of a band of B cells along the middle axis, band after band, B the largest
+  whose slab holds at most ``rows`` particles (``WINDOW``/2 and ``WINDOW``/4 are tried): a
+  partner lies within about two such slabs, only the pairs across a band's edge (~1/B of
+  those with a step along that axis) are far. On the settled bed of 10⁵ spheres (48 × 48 × 19
+  occupied cells) the bands of 23 cells leave 3.3 % of the pairs far, Morton 11.3 %, slabs
+  34 % (over 8192 rows: 3.2 %, 5.8 %, 0.8 %).
 
-``best_order`` takes the one with fewer far pairs, measured on the present list's pairs.
+``best_order`` takes the one with the fewest far pairs, measured on the present list's pairs
+(ties: the first of Morton, slabs, bands).
 
 ``far_fraction`` measures the locality of a half list: the fraction of its pairs whose partner
 j lies more than ``WINDOW`` rows after i. ``WINDOW`` = 2048 rows of the ~150 bytes of partner
@@ -82,6 +89,19 @@ def slab_keys(pos, lo, length, ncell) -> np.ndarray:
     return (c[:, a] * ncell[b] + c[:, b]) * ncell[d] + c[:, d]
 
 
+def band_keys(pos, lo, length, ncell, rows: int) -> np.ndarray:
+    """The keys of the slab order (``slab_keys``) with the middle axis cut into bands of B
+    cells, band by band: B the largest (>= 1) whose slab of one band holds at most ``rows``
+    particles on average over the occupied cells; (N,) int64."""
+    c = _cells(pos, lo, length, ncell)
+    extent = c.max(axis=0) - c.min(axis=0) + 1
+    a, b, d = sorted(range(3), key=lambda x: (-int(extent[x]), x))
+    per_line = c.shape[0] / (int(extent[a]) * int(extent[b]))  # particles per (a, b) line
+    width = max(1, int(rows // per_line))
+    band, within = c[:, b] // width, c[:, b] % width
+    return ((band * ncell[a] + c[:, a]) * width + within) * ncell[d] + c[:, d]
+
+
 def morton_order(pos, lo, length, ncell) -> np.ndarray:
     """The permutation that sorts the particles by the Morton key of their cell, ties in their
     present order: row k of the sorted arrays is row ``order[k]`` of the present ones."""
@@ -89,13 +109,17 @@ def morton_order(pos, lo, length, ncell) -> np.ndarray:
 
 
 def best_order(pos, lo, length, ncell, off, nbj, window: int = WINDOW) -> np.ndarray:
-    """Of the Morton and the slab order (ties in the present order), the permutation under
-    which fewer of the pairs of the half list (``off``, ``nbj``) lie over ``window`` rows
-    apart (the Morton order when the list is empty)."""
+    """Of the Morton, the slab and the band orders (``window``/2 and ``window``/4 rows a band's
+    slab; ties in the present order), the permutation under which the fewest of the pairs of
+    the half list (``off``, ``nbj``) lie over ``window`` rows apart (the first on a tie, the
+    Morton order when the list is empty)."""
     i_of = np.repeat(np.arange(off.shape[0] - 1), np.diff(off))
     j = nbj[: i_of.size].astype(np.int64)
     best, fewest = None, np.inf
-    for keys in (morton_keys(pos, lo, length, ncell), slab_keys(pos, lo, length, ncell)):
+    candidates = (morton_keys(pos, lo, length, ncell), slab_keys(pos, lo, length, ncell),
+                  band_keys(pos, lo, length, ncell, window // 2),
+                  band_keys(pos, lo, length, ncell, window // 4))  # fmt: skip
+    for keys in candidates:
         order = np.argsort(keys, kind="stable")
         rank = np.empty_like(order)
         rank[order] = np.arange(order.size)
