@@ -23,10 +23,8 @@ import numpy as np
 
 
 class Particles(NamedTuple):
-    """Per-particle arrays, (N, 3) or (N,) [SI]; ``force``/``torque`` are the totals (contacts +
-    body forces) of the last step a compiled block ended on (inside a block only when the
-    energy tally reads them: ``integrate.finish_kick_drift``), ``inv_mass``/``inv_inertia``
-    1/m [1/kg], 1/I."""
+    """Per-particle arrays, (N, 3) or (N,) [SI]; ``force``/``torque`` are the totals of the last
+    force pass (contacts + body forces), ``inv_mass``/``inv_inertia`` 1/m [1/kg], 1/I."""
 
     pos: np.ndarray
     vel: np.ndarray
@@ -109,16 +107,14 @@ class Cohesion(NamedTuple):
 
 
 class Buffers(NamedTuple):
-    """Work arrays: the force/torque buffers (T, N, 3) (own rows and per-block spill rows, with
-    the (T, N) uint8 flags of the spill rows that hold something: ``forces``), wall power (T,)
-    [W], the block boundaries of the particle passes, the drift's per-block [max displacement²,
-    max speed², non-finite flag], the cumulative wall work ``work[0]`` [J], the contact records
-    of the step loop (``forces``; placeholders unless the energy tally is on) and the tally's
-    sums (``dem.energy``)."""
+    """Work arrays: per-block force/torque buffers (T, N, 3), wall power (T,) [W], the block
+    boundaries of the particle passes, the drift's per-block [max displacement², max speed²,
+    non-finite flag], the cumulative wall work ``work[0]`` [J], the contact records of the step
+    loop (``forces``; placeholders unless the energy tally is on) and the tally's sums
+    (``dem.energy``)."""
 
     fbuf: np.ndarray
     tbuf: np.ndarray
-    spilled: np.ndarray
     wall_power: np.ndarray
     pchunks: np.ndarray
     kd_out: np.ndarray
@@ -153,7 +149,7 @@ def bundle(ctx) -> Bundle:
         Model(s.table, *s.slot_ids[2:4], ctx._length, ctx._periodic),
         Body(ctx._body_kind, ctx._gravity, ctx._fluid_row, ctx._field_params, ctx._voidage,
              ctx._voidage_cell, ctx._lo, ctx._langevin, ctx._seed, ctx.ids),
-        Buffers(ctx._fbuf, ctx._tbuf, ctx._spilled, ctx._wall_power, ctx._pchunks, ctx._kd_out,
-                ctx._work, ctx._step_rec, ctx._step_wrec, ctx._energy),
+        Buffers(ctx._fbuf, ctx._tbuf, ctx._wall_power, ctx._pchunks, ctx._kd_out, ctx._work,
+                ctx._step_rec, ctx._step_wrec, ctx._energy),
         Cohesion(s.cohesion_table, ctx._dose_row, ctx._dose),
     )  # fmt: skip

@@ -1,15 +1,10 @@
 """The compiled force pass: particle–particle contacts over the half list, and wall contacts.
 
 One parallel region per call. The particles are split into ``len(chunks) − 1`` contiguous
-blocks of about equal pair count. A half list touches both i and j (j > i): block t adds into
-the shared rows ``fbuf[0]``, ``tbuf[0]`` of its own particles (no other block writes them: the
-partners of an earlier block's particle that lie in block t go elsewhere), and what it adds to
-a partner j beyond its last particle into its spill rows ``fbuf[t + 1, j]``, flagging
-``spilled[t + 1, j]``; ``integrate.finish_step`` sums the rows in block order. Each row
-receives the same additions in the same order as with one full buffer per block, and the
-passes that read and zero the buffers touch the own rows and the flagged spill rows only. The
-result therefore depends on the number of blocks but not on thread scheduling: a run is
-reproducible bit for bit at a given block count.
+blocks of about equal pair count; block t writes only into its own force and torque buffers
+``fbuf[t]``, ``tbuf[t]`` (a half list touches both i and j), which ``integrate.finish_step``
+sums in a fixed order. The result therefore depends on the number of blocks but not on thread
+scheduling: a run is reproducible bit for bit at a given block count.
 
 The geometry of each contact (overlap, normal, lever arms, relative velocity at the contact
 point) is computed once here; the contact law comes from ``sonoscreen.contact.kernels``. Each
@@ -77,10 +72,9 @@ def _force_pass(b, time, dt, record):
         ids, the box, the block boundaries
         ``pairs.chunks`` (T + 1,); ``pairs.touch`` (capacity,) uint8 is 1 where the pair
         touched at the last pass (its history is zeroed when it separates; a pair with
-        nonzero history must be flagged); adds into ``buffers.fbuf``/``buffers.tbuf``
-        (T, N, 3) [N], [N m] (own rows and spill rows, flagged in ``buffers.spilled`` (T, N):
-        the module docstring) and writes ``buffers.wall_power`` (T,), the power of the wall
-        forces on the particles [W]
+        nonzero history must be flagged); writes ``buffers.fbuf``/``buffers.tbuf`` (T, N, 3)
+        [N], [N m] and ``buffers.wall_power`` (T,), the power of the wall forces on the
+        particles [W]
     time, dt : time of the positions [s], step [s]
     record : store each contact's overlap, normal force, tangential force, elastic energies
         in ``buffers.rec`` (capacity, 18) / ``buffers.wrec`` (N, W, 18): [δ, F_n (3),
@@ -120,9 +114,6 @@ def _force_pass(b, time, dt, record):
     sweep = wl.sweep
     fbuf = bf.fbuf
     tbuf = bf.tbuf
-    spilled = bf.spilled
-    f = fbuf[0]  # the own rows of every block
-    q = tbuf[0]
     wall_power = bf.wall_power
     rec_pair = bf.rec
     rec_wall = bf.wrec
@@ -136,7 +127,8 @@ def _force_pass(b, time, dt, record):
     half2 = 0.5 * length[2]
     mark_due(sweep, time)
     for t in prange(nblocks):
-        hi = chunks[t + 1]  # the first particle beyond the block
+        f = fbuf[t]
+        q = tbuf[t]
         power = 0.0
         longest = 0
         for i in range(chunks[t], chunks[t + 1]):
@@ -224,17 +216,12 @@ def _force_pass(b, time, dt, record):
                 fx = fnx + ftx
                 fy = fny + fty
                 fz = fnz + ftz
-                # j's row: the own rows within the block, block t's spill rows beyond it
-                s = 0
-                if j >= hi:
-                    s = t + 1
-                    spilled[s, j] = 1
                 f[i, 0] += fx
                 f[i, 1] += fy
                 f[i, 2] += fz
-                fbuf[s, j, 0] -= fx
-                fbuf[s, j, 1] -= fy
-                fbuf[s, j, 2] -= fz
+                f[j, 0] -= fx
+                f[j, 1] -= fy
+                f[j, 2] -= fz
                 # n × F_t
                 cx = ny * ftz - nz * fty
                 cy = nz * ftx - nx * ftz
@@ -242,9 +229,9 @@ def _force_pass(b, time, dt, record):
                 q[i, 0] += ci * cx + mrx
                 q[i, 1] += ci * cy + mry
                 q[i, 2] += ci * cz + mrz
-                tbuf[s, j, 0] += cj * cx - mrx
-                tbuf[s, j, 1] += cj * cy - mry
-                tbuf[s, j, 2] += cj * cz - mrz
+                q[j, 0] += cj * cx - mrx
+                q[j, 1] += cj * cy - mry
+                q[j, 2] += cj * cz - mrz
                 if record:
                     r = rec_pair[k]
                     r[0] = overlap

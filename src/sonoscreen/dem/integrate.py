@@ -6,13 +6,7 @@ One step (Allen & Tildesley 2017, §3.2; for spheres the rotation needs no orien
    force buffers and measures the largest displacement since the neighbour list was built,
    the largest speed and any non-finite value;
 2. the force pass (``forces.compute_forces``) at the new positions;
-3. ``finish_step``: F = body force + Σ buffers, v += ½ dt F/m, ω += ½ dt τ/I.
-
-The buffers (``forces``): row i of ``fbuf[0]`` holds what the force block u of particle i added
-to it, row i of ``fbuf[k + 1]`` what block k < u added (only where ``spilled[k + 1, i]`` is set;
-the other rows are zero). :func:`_gather` sums them in the order of the blocks, adding 0.0
-for a block that added nothing, which is the arithmetic of one full buffer per block summed
-in block order: the result does not depend on how the rows are stored.
+3. ``finish_step``: F = Σ buffers + body force, v += ½ dt F/m, ω += ½ dt τ/I.
 
 The body forces (gravity, buoyancy, drag, Langevin) are the kernels of ``dem.bodyforces``,
 evaluated in step 3 at the half-step velocity.
@@ -30,46 +24,9 @@ from sonoscreen.dem.bodyforces import body_force
 from sonoscreen.errors import InputError
 
 
-@njit(cache=True, inline="always")
-def _block_of(chunks, u, i):
-    """The force block of particle i, searching on from block ``u`` (``i`` ascending)."""
-    while i >= chunks[u + 1]:
-        u += 1
-    return u
-
-
-@njit(cache=True, inline="always")
-def _gather(fbuf, tbuf, spilled, u, i, fb, acc, clear):
-    """acc[:3] = the body force fb + the forces the blocks added to row i (in block u), acc[3:]
-    their torques, in block order (each block that added nothing adds 0.0: see the module
-    docstring); with ``clear`` the rows read are zeroed and their spill flags cleared."""
-    for a in range(3):
-        acc[a] = fb[a]
-        acc[3 + a] = 0.0
-    for k in range(fbuf.shape[0]):
-        if k == u:
-            r = 0
-        elif k < u and spilled[k + 1, i] != 0:
-            r = k + 1
-        else:
-            for a in range(6):
-                acc[a] += 0.0
-            continue
-        for a in range(3):
-            acc[a] += fbuf[r, i, a]
-            acc[3 + a] += tbuf[r, i, a]
-        if clear:
-            for a in range(3):
-                fbuf[r, i, a] = 0.0
-                tbuf[r, i, a] = 0.0
-            if r != 0:
-                spilled[r, i] = 0
-
-
 @njit(cache=True, parallel=True)
 def kick_drift(b, dt):
-    """First half kick and drift of the ``bundle.Bundle`` ``b``; zeroes the force buffers and
-    their spill flags;
+    """First half kick and drift of the ``bundle.Bundle`` ``b``; zeroes the force buffers;
     ``b.buffers.kd_out[t]`` = [max |x − x_ref|², max |v|², non-finite flag] of block t."""
     p = b.particles
     pos = p.pos
@@ -83,7 +40,6 @@ def kick_drift(b, dt):
     pchunks = b.buffers.pchunks
     fbuf = b.buffers.fbuf
     tbuf = b.buffers.tbuf
-    spilled = b.buffers.spilled
     out = b.buffers.kd_out
     nblocks = pchunks.shape[0] - 1
     nbuf = fbuf.shape[0]
@@ -109,8 +65,6 @@ def kick_drift(b, dt):
                 for k in range(nbuf):
                     fbuf[k, i, a] = 0.0
                     tbuf[k, i, a] = 0.0
-            for k in range(nbuf):
-                spilled[k, i] = 0
             w2 = omg[i, 0] * omg[i, 0] + omg[i, 1] * omg[i, 1] + omg[i, 2] * omg[i, 2]
             if not (d2 + s2 + w2 < math.inf):
                 bad = 1.0
@@ -123,14 +77,13 @@ def kick_drift(b, dt):
 
 @njit(cache=True)
 def finish_step(b, dt, time, step):
-    """Sum the body force at ``time`` [s] (step number ``step``) and the buffers into
-    ``b.particles.force``/``torque``; second half kick (none for dt = 0). The buffers are left
-    as they are (``kick_drift`` zeroes them)."""
-    _finish_step(b.particles, b.pairs.chunks, b.body, b.buffers, dt, time, step)
+    """Sum the buffers and the body force at ``time`` [s] (step number ``step``) into
+    ``b.particles.force``/``torque``; second half kick (none for dt = 0)."""
+    _finish_step(b.particles, b.body, b.buffers, dt, time, step)
 
 
 @njit(cache=True, parallel=True)
-def _finish_step(p, chunks, body, buffers, dt, time, step):
+def _finish_step(p, body, buffers, dt, time, step):
     # the body tuple is an argument: numba's parfors cannot capture a tuple taken from a
     # field of another tuple inside the parallel loop
     vel = p.vel
@@ -144,23 +97,22 @@ def _finish_step(p, chunks, body, buffers, dt, time, step):
     rad = p.rad
     fbuf = buffers.fbuf
     tbuf = buffers.tbuf
-    spilled = buffers.spilled
     pchunks = buffers.pchunks
     nblocks = pchunks.shape[0] - 1
+    nbuf = fbuf.shape[0]
     half = 0.5 * dt
     for t in prange(nblocks):
         fb = np.empty(3)  # the body force on one particle
-        acc = np.empty(6)  # its total force and torque
-        u = 0
         for i in range(pchunks[t], pchunks[t + 1]):
-            u = _block_of(chunks, u, i)
             im = inv_mass[i] * half
             ii = inv_inertia[i] * half
             body_force(body, i, pos, vel, mass, rad, time, step, dt, fb)
-            _gather(fbuf, tbuf, spilled, u, i, fb, acc, False)
             for a in range(3):
-                f = acc[a]
-                q = acc[3 + a]
+                f = fb[a]
+                q = 0.0
+                for k in range(nbuf):
+                    f += fbuf[k, i, a]
+                    q += tbuf[k, i, a]
                 force[i, a] = f
                 torque[i, a] = q
                 vel[i, a] += im * f
@@ -168,22 +120,17 @@ def _finish_step(p, chunks, body, buffers, dt, time, step):
 
 
 @njit(cache=True)
-def finish_kick_drift(b, dt, time, step, totals):
-    """``finish_step`` of one step fused with ``kick_drift`` of the next, in one pass; the
-    totals ``b.particles.force``/``torque`` are stored only with ``totals`` (the energy tally
-    reads them; the next kick uses the sums in registers, and ``finish_step`` stores them at
-    the end of each compiled block).
+def finish_kick_drift(b, dt, time, step):
+    """``finish_step`` of one step fused with ``kick_drift`` of the next, in one pass.
 
     The arithmetic is the same, in the same order, as the two separate passes, so the result
-    is identical bit for bit; only the second read of the particle arrays is saved, and of the
-    buffers only the rows that hold something are read and zeroed.
+    is identical bit for bit; only the second read of the particle arrays is saved.
     """
-    p, pr = b.particles, b.pairs
-    _finish_kick_drift(p, pr.reference, pr.chunks, b.body, b.buffers, dt, time, step, totals)
+    _finish_kick_drift(b.particles, b.pairs.reference, b.body, b.buffers, dt, time, step)
 
 
 @njit(cache=True, parallel=True)
-def _finish_kick_drift(p, reference, chunks, body, buffers, dt, time, step, totals):
+def _finish_kick_drift(p, reference, body, buffers, dt, time, step):
     pos = p.pos
     vel = p.vel
     omg = p.omg
@@ -195,33 +142,33 @@ def _finish_kick_drift(p, reference, chunks, body, buffers, dt, time, step, tota
     rad = p.rad
     fbuf = buffers.fbuf
     tbuf = buffers.tbuf
-    spilled = buffers.spilled
     pchunks = buffers.pchunks
     out = buffers.kd_out
     nblocks = pchunks.shape[0] - 1
+    nbuf = fbuf.shape[0]
     half = 0.5 * dt
     for t in prange(nblocks):
         disp2 = 0.0
         speed2 = 0.0
         bad = 0.0
         fb = np.empty(3)  # the body force on one particle
-        acc = np.empty(6)  # its total force and torque
-        u = 0
         for i in range(pchunks[t], pchunks[t + 1]):
-            u = _block_of(chunks, u, i)
             im = inv_mass[i] * half
             ii = inv_inertia[i] * half
             d2 = 0.0
             s2 = 0.0
             w2 = 0.0
             body_force(body, i, pos, vel, mass, rad, time, step, dt, fb)
-            _gather(fbuf, tbuf, spilled, u, i, fb, acc, True)
             for a in range(3):
-                f = acc[a]
-                q = acc[3 + a]
-                if totals:
-                    force[i, a] = f
-                    torque[i, a] = q
+                f = fb[a]
+                q = 0.0
+                for k in range(nbuf):
+                    f += fbuf[k, i, a]
+                    q += tbuf[k, i, a]
+                    fbuf[k, i, a] = 0.0
+                    tbuf[k, i, a] = 0.0
+                force[i, a] = f
+                torque[i, a] = q
                 v = vel[i, a] + im * f
                 v = v + im * f
                 vel[i, a] = v

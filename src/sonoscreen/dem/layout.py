@@ -91,12 +91,11 @@ def resize(ctx, keep: np.ndarray, add: dict[str, np.ndarray]) -> None:
 
 
 def allocate_buffers(ctx) -> None:
-    """The force buffers with their spill flags (``dem.forces``) and the particle blocks of
-    the integration passes, for ``ctx``'s particle count."""
+    """Per-thread force buffers and the particle blocks of the integration passes, for
+    ``ctx``'s particle count."""
     t, n = ctx.threads, ctx.n
     ctx._fbuf = np.zeros((t, n, 3))
     ctx._tbuf = np.zeros((t, n, 3))
-    ctx._spilled = np.zeros((t, n), np.uint8)
     ctx._pchunks = np.linspace(0, n, t + 1).round().astype(np.int64)
 
 

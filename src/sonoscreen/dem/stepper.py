@@ -78,7 +78,7 @@ def _advance_block(nsteps, step0, dt, half_skin2, limit2, b):
             if _TALLY:
                 tally_step(b, dt, False, _NORMAL)
         else:
-            finish_kick_drift(b, dt, time, step, _TALLY)
+            finish_kick_drift(b, dt, time, step)
             if _TALLY:
                 tally_step(b, dt, True, _NORMAL)
     return nsteps, STATUS_DONE
