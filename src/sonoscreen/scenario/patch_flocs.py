@@ -36,9 +36,17 @@ import math
 
 import numpy as np
 
+from sonoscreen.analysis.regression import polynomial_fit
+
 #: The columns of ``floc_table``.
 FLOC_COLUMNS = ("time_s", "fines", "bound", "bound_fraction", "intact", "breakups",
                 "exposure_s")  # fmt: skip
+
+
+def _power_at(dose, u) -> np.ndarray:
+    """p [W/m³] of the Dose's table at the distances ``u`` [m] down the deck."""
+    p = np.asarray(dose.power_density, float)
+    return np.interp(u, np.linspace(0.0, dose.length, p.size), p)
 
 
 def dose_rate(dose, position: float, length: float) -> float:
@@ -49,8 +57,7 @@ def dose_rate(dose, position: float, length: float) -> float:
     p = np.asarray(dose.power_density, float)
     if p.size == 1:
         return float(p[0])
-    u = position + np.linspace(0.0, length, 201)
-    return float(np.interp(u, np.linspace(0.0, dose.length, p.size), p).mean())
+    return float(_power_at(dose, position + np.linspace(0.0, length, 201)).mean())
 
 
 def continuum_dose(medium) -> float:
@@ -72,7 +79,7 @@ def arrival_dose(dose, position: float, speed: float) -> float:
     if p.size == 1:
         return float(p[0]) * position / speed
     u = np.linspace(0.0, position, 201 * p.size)
-    v = np.interp(u, np.linspace(0.0, dose.length, p.size), p)
+    v = _power_at(dose, u)
     return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(u))) / speed
 
 
@@ -80,12 +87,9 @@ def _lsq(t, bound, fines) -> dict:
     keep = (bound > 0) & (fines > 0)
     if keep.sum() < 3:
         return {"rate": None, "se": None, "samples": int(keep.sum())}
-    x, y = t[keep], np.log(bound[keep] / fines[keep])
-    xm = x - x.mean()
-    slope = float(xm @ (y - y.mean()) / (xm @ xm))
-    resid = y - y.mean() - slope * xm
-    se = math.sqrt(float(resid @ resid) / (x.size - 2) / float(xm @ xm))
-    return {"rate": -slope, "se": se, "samples": int(x.size)}
+    fit = polynomial_fit(t[keep], np.log(bound[keep] / fines[keep]), 1)
+    return {"rate": -float(fit.coefficients[0]), "se": float(fit.standard_errors[0]),
+            "samples": int(keep.sum())}  # fmt: skip
 
 
 def floc_kinetics(setup, ctx, meter, nc: int, window_start: int) -> dict:
@@ -103,10 +107,10 @@ def floc_kinetics(setup, ctx, meter, nc: int, window_start: int) -> dict:
     se = math.sqrt(max(n, 1)) / exposure if exposure > 0 else None
     led = ctx.ledger
     floc_rows = meter.material[led.id] == rule.material
-    p = dose_rate(setup.system.dose, setup.position, setup.deck.length)
-    eb = setup.system.dose.breakup_energy if setup.system.dose is not None else fl.breakup_energy
-    e_v = continuum_dose(fl.medium)
     dose = setup.system.dose
+    p = dose_rate(dose, setup.position, setup.deck.length)
+    eb = dose.breakup_energy if dose is not None else fl.breakup_energy
+    e_v = continuum_dose(fl.medium)
     speed = fl.medium.velocity if fl.medium is not None else 0.0
     d_arrive = arrival_dose(dose, setup.position, speed)
     d_deck = arrival_dose(dose, dose.length, speed) if dose is not None else 0.0
