@@ -222,6 +222,25 @@ def test_agitation_follows_the_collapses_along_the_deck(sonicated):
     assert near > 0.0 and far == 0.0
 
 
+def test_the_deck_absorbs_at_most_the_source_power():
+    """A source 0.25 m down a 1 m deck: no sound upstream of it, and the tip's beam (section A)
+    deposits A ∫2αI du = P_a (1 − e^{−2α(L − u_s)}) downstream (energy conservation; the
+    table's trapezoids within 0.5 %). Before the tip faced down the deck, both sides carried
+    I₀: twice P_a."""
+    a = sonication.bed_acoustics(power=200.0, power_is="acoustic", frequency=21.5e3,
+                                 position=0.25, length=1.0, liquid=WATER,
+                                 solids_volume_fraction=0.3, solid_density=3100.0,
+                                 gas_volume_fraction=0.0, bubble_radius=50e-6)  # fmt: skip
+    area = sonication.Transducer(frequency=21.5e3).tip_area
+    assert a.source_intensity == pytest.approx(200.0 / area, rel=1e-12)
+    up = a.distance < 0.25
+    assert up.any() and np.all(a.intensity[up] == 0.0) and np.all(a.intensity[~up] > 0.0)
+    alpha = a.attenuation
+    absorbed = area * np.trapezoid(2.0 * alpha * a.intensity[~up], a.distance[~up])
+    assert absorbed == pytest.approx(200.0 * -math.expm1(-2.0 * alpha * 0.75), rel=5e-3)
+    assert absorbed < 200.0
+
+
 def test_each_switch_isolates_its_share(sonicated, monkeypatch):
     """The same sound field (not recomputed) with one effect switched off at a time."""
     pulp, us, m, deck = sonicated

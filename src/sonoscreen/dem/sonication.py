@@ -9,7 +9,10 @@ resolved along the deck instead of averaged over it:
 2. the pulp's amplitude attenuation α and sound speed c (``acoustics.attenuation.pulp_acoustics``:
    Urick's viscous absorption by the solids, Commander–Prosperetti bubbles of a log-normal
    population holding the free gas), and the plane-wave decay from the source along the deck,
-   I(u) = I₀ exp(−2α |u − u_s|), w = I/c, p_a = √(2 ρ c I) (Kinsler et al. §5, §6);
+   I(u) = I₀ exp(−2α (u − u_s)) downstream of the source (u >= u_s) and none upstream: the tip
+   faces down the deck, so the deck absorbs at most P_a (a wave of I₀ both ways would carry
+   2 P_a), w = I/c, p_a = √(2 ρ c I) (Kinsler et al. §5, §6). The wave keeps the tip's
+   section A: the run's domain lies in the tip's beam (``docs/wet_screen_dem.md``);
 3. at a few pressure amplitudes between the bubble's Blake threshold and the source's
    (``AMPLITUDES``, log-spaced), the Keller–Miksis bubble of radius R0
    (``acoustics.bubble.solve_bubble``, ``BUBBLE_CYCLES`` cycles, the last half analysed): its
@@ -179,8 +182,10 @@ def bed_acoustics(
     else:
         check_range("ultrasound.position", position, 0.0, length, unit="m")
         u = np.linspace(0.0, length, POINTS)
-        gap = np.abs(u - position)
-    intensity = acoustic_intensity(gap, i0, ac.attenuation)
+        gap = u - position
+    # the tip faces down the deck: all of P_a travels downstream, none upstream of u_s
+    intensity = np.where(gap >= 0.0, acoustic_intensity(np.maximum(gap, 0.0), i0,
+                                                        ac.attenuation), 0.0)  # fmt: skip
     rho_c = ac.pulp_density * ac.sound_speed
     amp = np.sqrt(2.0 * rho_c * intensity)
     blake = blake_threshold(bubble_radius, liquid).pressure_amplitude
@@ -190,7 +195,7 @@ def bed_acoustics(
     moment = np.zeros(u.size)
     top = float(amp.max())
     if gas_volume_fraction > 0.0 and top > blake:
-        lows = float(max(blake, amp.min()))
+        lows = float(max(blake, amp[amp > 0.0].min()))
         grid = np.geomspace(lows, top, AMPLITUDES) if top > lows * 1.001 else np.array([top])
         stats = [collapse_stats(float(a), frequency, bubble_radius, liquid) for a in grid]
         cols = np.array([[s.collapse_rate, s.max_radius, s.impulse_moment] for s in stats])
