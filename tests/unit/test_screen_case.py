@@ -93,6 +93,8 @@ def _bad(change: dict) -> str:
     [
         ({"deck.pitch": "4 mm", "deck.web": None}, "deck", "leaves no web"),
         ({"deck.pitch": "5 mm"}, "deck", "give one of web"),
+        ({"deck.aperture": "1 mm", "deck.web": "4 mm"}, "deck", "not larger than the web"),
+        ({"deck.aperture": "1 mm", "deck.web": "1 mm"}, "deck", "allowed aperture range (0.001"),
         ({"deck.angle": "70 deg"}, "deck.angle", "allowed range"),
         ({"vibration.amplitude": "30 mm"}, "vibration.amplitude", "allowed range"),
         ({"vibration.frequency": "2 kHz"}, "vibration", "peak speed"),

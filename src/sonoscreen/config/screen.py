@@ -59,6 +59,11 @@ class DeckModel(ConfigModel):
                 f"the web (pitch - aperture) would be {self.pitch - self.aperture:g} m; "
                 f"allowed pitch range ({self.aperture:g}, 0.2] m"
             )
+        if not self.aperture > self.web_width:
+            raise ValueError(
+                f"aperture {self.aperture:g} m is not larger than the web {self.web_width:g} m "
+                f"between apertures; allowed aperture range ({self.web_width:g}, 0.1] m"
+            )
         if self.shape == "slot" and self.slot_length is None:
             raise ValueError("slot_length is required for slotted apertures")
         if self.shape == "square" and self.slot_length is not None:
