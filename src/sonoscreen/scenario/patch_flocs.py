@@ -23,7 +23,9 @@ the bonds at the rate the whole deck's sound gives at the patch's ``position``. 
   its X₀ exp(−E_v/E_b) and the time E_v/p the patch needs to absorb it; and the dose a parcel
   carried at the water's speed U₀ from the deck's upper edge has absorbed on arriving at the
   patch, ∫₀^position p du/U₀ (``arrival_dose``, its X₀ exp(−D/E_b) ``arrival_fraction``), and
-  on leaving the deck (``deck_dose``: P_a/Q where the pulp absorbs all the sound);
+  on leaving the deck (``deck_dose``: P_a/(A U₀) for the tip's section A, the beam's dose,
+  which is (W h/A)/(1 − φ) times P_a/Q on a deck whose flow section W h is wider than the
+  beam: ``docs/screen.md``, "Flocs on the patch");
 - the passage rates of the free (ore) spheres alone (``free_passage``: the floc spheres,
   bound or broken, excluded, as ``scenario.patch.passage_rates``), beside those of all the
   spheres in ``PatchRun.passage``; the floc spheres the undersize sink took, and those of them
