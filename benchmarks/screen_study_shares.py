@@ -22,7 +22,10 @@ Figures (PNG, matplotlib Agg) into ``--figures`` (default ``docs/figures``):
 section, ultrasound off and on, pooled over the seeds), ``screen_study_sections.png``
 (particles per section vs distance along the deck in cm, the study's Fig. 5, mean over the
 seeds with their spread) and ``screen_study_efficiency.png`` (η per configuration, each seed
-and the mean ± standard deviation, with each switch's gain). The JSON is also written to
+and the mean ± standard deviation, with each switch's gain; with the floc study's record
+``--flocs``, of ``screen_study_flocs.py``, a third panel: its paired gains, the break-up's
+among them, ± the replica-based SE). ``--redraw`` draws only that figure, from ``--record``
+and ``--flocs``, without running anything. The JSON is also written to
 ``--record`` (default ``docs/figures/screen_study_shares.json``; the docs quote it and
 ``tests/unit/test_screen_study_examples.py`` checks that they do).
 
@@ -32,6 +35,7 @@ about 20 s) is the same for every seed and switch; it is computed once per proce
 machine; stdout holds the JSON only, progress goes to stderr.
 
     NUMBA_NUM_THREADS=1 python benchmarks/screen_study_shares.py --seeds 0 1 2
+    python benchmarks/screen_study_shares.py --redraw
 """
 
 from __future__ import annotations
@@ -281,18 +285,23 @@ def figure_sections(runs, path: Path) -> None:
     save_figure(fig, path)
 
 
-def figure_efficiency(runs, gain: dict, gain_through: dict, path: Path) -> None:
+def figure_efficiency(runs, gain: dict, gain_through: dict, path: Path, flocs=None) -> None:
+    """η per configuration and each switch's gain; with ``flocs`` (the record of
+    ``screen_study_flocs.py``) a third panel: the floc break-up's paired gain (``_breakup``)."""
     from sonoscreen.io.figures import pyplot, save_figure
 
     plt = pyplot()
     names = list(CONFIGS)
     labels = ["off", "agitation\nonly", "viscosity\nonly", "both on"]
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), constrained_layout=True)
+    n = 2 if flocs is None else 3
+    fig, axes = plt.subplots(
+        1, n, figsize=(5.0 * n, 4.2), constrained_layout=True, width_ratios=[1, 1, 1.1][:n]
+    )
     panels = (
         ("efficiency", gain, "η: reached the collector [%]"),
         ("efficiency_through", gain_through, "η through the deck by the run's end [%]"),
     )
-    for ax, (key, g_key, ylabel) in zip(axes, panels, strict=True):
+    for ax, (key, g_key, ylabel) in zip(axes[:2], panels, strict=True):
         for i, c in enumerate(names):
             eta = 100.0 * np.array([r[key] for r in runs[c]])
             sd = eta.std(ddof=1) if eta.size > 1 else 0.0
@@ -314,7 +323,52 @@ def figure_efficiency(runs, gain: dict, gain_through: dict, path: Path) -> None:
         ax.grid(alpha=0.3, axis="y")
         hi = max(100.0 * r[key] for c in names for r in runs[c])
         ax.set_ylim(0.0, 1.25 * hi + 1.0)
+    if flocs is not None:
+        _breakup(axes[2], flocs)
     save_figure(fig, path)
+
+
+#: the floc record's paired gains drawn (``screen_study_flocs.GAINS``): name -> (config, its
+#: reference, label, colour)
+FLOC_GAINS = {
+    "ultrasound": ("all", "off", "ultrasound\n(all − off)", "tab:red"),
+    "breakup": ("all", "no_breakup", "break-up\n(all − no_breakup)", "tab:purple"),
+    "replica": ("replica", "no_breakup", "noise\n(replica − no_breakup)", "0.6"),
+}
+
+
+def _breakup(ax, flocs: dict) -> None:
+    """The floc study's paired gains [points], at the collector and through the deck: the
+    ultrasound's, the break-up's and the replica's (zero in expectation). Bars: mean over the
+    seeds ± the replica-based SE (the sd of replica − no_breakup over √n: the noise of a
+    paired difference, ``docs/wet_screen_dem.md``); dots: each seed's difference."""
+    runs = flocs["runs"]
+    for j, key in enumerate(("efficiency", "efficiency_through")):
+        noise = flocs[f"gains {key}"]["replica"]["se"]
+        for i, (a, b, label, colour) in enumerate(FLOC_GAINS.values()):
+            d = 100.0 * np.array([x[key] - y[key] for x, y in zip(runs[a], runs[b], strict=True)])
+            x = 4 * j + i
+            se = 100.0 * noise
+            ax.bar(x, d.mean(), 0.8, yerr=se, capsize=4, color=colour, edgecolor="k",
+                   label=label if j == 0 else None)  # fmt: skip
+            ax.plot(np.full(d.size, x) + np.linspace(-0.2, 0.2, d.size), d, "k.", ms=5)
+            ax.annotate(f"{d.mean():+.2f}\n± {se:.2f}", (x, max(d.max(), d.mean() + se)),
+                        textcoords="offset points", xytext=(0, 3), ha="center",
+                        fontsize=7)  # fmt: skip
+    share = [flocs[f"gains {k}"]["breakup"]["share_of_ultrasound"]
+             for k in ("efficiency", "efficiency_through")]  # fmt: skip
+    ax.set_xticks([1, 5], ["η at the collector", "η through the deck"])
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_ylabel("paired gain, runs with flocs [points]")
+    ax.set_title(
+        f"flocs (X₀ = 0.09), {len(flocs['seeds'])} seeds; break-up's share of the\n"
+        f"ultrasound's gain {share[0]:+.2f} (collector), {share[1]:+.2f} (through): noise",
+        fontsize=8,
+    )
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=7, loc="upper left")
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.12 * (hi - lo))
 
 
 def oversize_through(runs: dict[str, list[dict]], case) -> dict:
@@ -357,7 +411,16 @@ def main(argv=None) -> int:
     p.add_argument("--bubble-number-density", help="n_b of the agitation (default the case's)")
     p.add_argument("--save", type=Path, help="pickle the runs here (before the figures)")
     p.add_argument("--load", type=Path, help="make the figures and JSON of --save'd runs")
+    flocs_json = ROOT / "docs" / "figures" / "screen_study_flocs.json"
+    p.add_argument("--flocs", type=Path, default=flocs_json, help="the floc study's record")
+    p.add_argument("--redraw", action="store_true", help="only the efficiency figure, no runs")
     a = p.parse_args(argv)
+    flocs = json.loads(a.flocs.read_text()) if a.flocs.exists() else None
+    if a.redraw:
+        rec = json.loads(a.record.read_text())
+        path = a.figures / "screen_study_efficiency.png"
+        figure_efficiency(rec["runs"], rec["gains"], rec["gains_through"], path, flocs)
+        return 0
     from sonoscreen.config.base import read_toml
 
     _cache_sound_field()
@@ -412,7 +475,11 @@ def main(argv=None) -> int:
         figure_stratification(runs, a.figures / "screen_study_stratification.png", d)
         figure_sections(runs, a.figures / "screen_study_sections.png")
         figure_efficiency(
-            runs, out["gains"], out["gains_through"], a.figures / "screen_study_efficiency.png"
+            runs,
+            out["gains"],
+            out["gains_through"],
+            a.figures / "screen_study_efficiency.png",
+            flocs,
         )
     from sonoscreen.records import jsonable
 
