@@ -8,14 +8,14 @@ and what was discharged past its end (``oversize``) make the products. The recor
   the system (by the identity of the particles, ``dem.population.Ledger.check``); of those in
   the system, ``through`` went through the deck and are still falling to the sink;
 - the fraction of each class fed that passed (number and mass);
-- the products as ``screening.streams.Stream`` (mean mass flows over the simulated time [kg/s]; Fe
-  by class from each particle's density through ``materials.OreMix`` (its gangue
-  ``feed.gangue_density``, default quartz) when every density lies between the gangue's and the
-  mineral's, else None), the study's efficiency η = undersize-sized mass in the undersize /
-  undersize-sized mass fed (particle by particle: diameter < aperture) and ``efficiency_through``,
-  the same counting also what is wholly through the deck but still falling to the sink (in a pulp a
-  fine grain needs tens of ms to reach it), the partition curve of the particles that left (fraction
-  of each class to the oversize) and its d50, Ep (``screening.performance.tromp_from_partition``);
+- the products as ``screening.streams.Stream`` (``scenario.screen_products``: mean mass flows
+  over the simulated time [kg/s], the water of a wet screen split as its input says, Fe by class
+  from each particle's density through ``materials.OreMix``, None where unknown), the study's
+  efficiency η = undersize-sized mass in the undersize / undersize-sized mass fed (particle by
+  particle: diameter < aperture) and ``efficiency_through``, the same counting also what is
+  wholly through the deck but still falling to the sink (in a pulp a fine grain needs tens of ms
+  to reach it), the partition curve of the particles that left (fraction of each class to the
+  oversize) and its d50, Ep (``screening.performance.tromp_from_partition``);
 - the bed along the deck (``dem.screen_reporters.ScreenMeter``): mean particle count per
   section vs distance (the study's Fig. 5), class fractions vs height per section
   (stratification), the coordination number Z per section; passages per class vs time and vs
@@ -46,13 +46,8 @@ import numpy as np
 from sonoscreen.config.screen import ScreenCase
 from sonoscreen.errors import InputError
 from sonoscreen.records import Record
-from sonoscreen.scenario.screen_build import (
-    SINKS,
-    ScreenSetup,
-    build,
-    class_bounds,
-    sorted_classes,
-)
+from sonoscreen.scenario.screen_build import SINKS, ScreenSetup, build
+from sonoscreen.scenario.screen_products import streams
 
 Progress = Callable[[int, int], None]
 
@@ -73,7 +68,10 @@ class ScreenRun(Record):
     efficiency_through: float | None
     undersize: Any  #: ``Stream`` or None
     oversize: Any
-    fe_from_density: bool  #: the streams' Fe is from each particle's density (else 0: unknown)
+    fe_from_density: bool  #: every particle's density gave its Fe grade (``ore_of``)
+    #: "undersize", "oversize": Fe grade per class, coarse to fine [-] (None: none of the class
+    #: in that product, or a density outside the ore's range: unknown); None: classes overlap
+    fe_by_class: dict | None
     partition: Any  #: ``TrompCurve`` or None
     sections: dict
     stratification: dict
@@ -82,6 +80,19 @@ class ScreenRun(Record):
     #: grains larger than the aperture found below the deck (``oversize_passed``)
     oversize_passed: dict
     kick: dict | None  #: ``screen_build.kick_resolution`` (None: no agitation)
+
+    def to_dict(self) -> dict[str, Any]:
+        """As ``Record``'s, with the products' unknown grades as None (``fe_by_class``): their
+        ``fe`` per class, and their ``head_grade`` where a class with solids has none."""
+        d = super().to_dict()
+        for name in ("undersize", "oversize"):
+            if d[name] is not None and self.fe_by_class is not None:
+                fe = self.fe_by_class[name]
+                d[name]["fe"] = fe
+                solids = d[name]["solids"]
+                if any(g is None and m > 0 for g, m in zip(fe, solids, strict=True)):
+                    d[name]["head_grade"] = None
+        return d
 
     def summary(self) -> dict[str, Any]:
         """What ``sonoscreen screen --json`` prints besides the inputs."""
@@ -248,39 +259,6 @@ def _through(led, meter) -> np.ndarray:
     return through
 
 
-def _streams(case, meter, led, n_classes, duration):
-    """Undersize and oversize ``Stream``s by class (None for classes that overlap)."""
-    from sonoscreen.materials import QUARTZ, OreMix, Solid
-    from sonoscreen.screening.streams import Stream
-
-    cls = sorted_classes(case.feed.classes)
-    bounds = class_bounds(case.feed.classes)
-    if bounds is None:
-        return None, None, False
-    g = case.feed.gangue_density
-    ore = (
-        OreMix()
-        if g is None
-        else OreMix(gangue=Solid(g, QUARTZ.young_modulus, QUARTZ.poisson_ratio, "gangue"))
-    )
-    rho = meter.density[led.id]
-    known = bool(np.all((rho >= ore.gangue.density) & (rho <= ore.mineral.density)))
-    grade = np.array([ore.grade_from_density(r) for r in rho]) if known else None
-    out = []
-    for s, name in ((0, "undersize"), (1, "oversize")):
-        solids, fe = [], []
-        for k in cls:
-            sel = (led.sink == s) & (led.size_class == k)
-            mass = _fsum(led.mass[sel])
-            solids.append(mass / duration)
-            fe.append(_fsum(led.mass[sel] * grade[sel]) / mass if known and mass > 0 else 0.0)
-        if sum(solids) <= 0:
-            out.append(None)
-            continue
-        out.append(Stream(bounds, solids, fe, water=None, name=name, ore=ore))
-    return out[0], out[1], known
-
-
 def measure(case, setup, ctx, meter, wall, setup_seconds, first_step) -> ScreenRun:
     """The record of a finished (or stopped) run."""
     from sonoscreen.screening.performance import tromp_from_partition
@@ -304,8 +282,10 @@ def measure(case, setup, ctx, meter, wall, setup_seconds, first_step) -> ScreenR
     left = [(ledger[str(k)]["undersize_mass"], ledger[str(k)]["oversize_mass"]) for k in range(nc)]
     pts = [(diam[k], o / (u + o)) for k, (u, o) in enumerate(left) if u + o > 0]
     tromp = tromp_from_partition(*map(np.array, zip(*pts, strict=True))) if len(pts) >= 2 else None
-    under, over, graded = (
-        _streams(case, meter, led, nc, ctx.time) if ctx.time > 0 else (None, None, False)
+    under, over, grades, graded = (
+        streams(case, setup.deck, meter, led, ctx.time)
+        if ctx.time > 0
+        else (None, None, None, False)
     )
     speed = measure_speed(ctx, meter, wall, setup_seconds, first_step)
     return ScreenRun(
@@ -321,6 +301,7 @@ def measure(case, setup, ctx, meter, wall, setup_seconds, first_step) -> ScreenR
         undersize=under,
         oversize=over,
         fe_from_density=graded,
+        fe_by_class=grades,
         partition=tromp,
         sections=_sections(meter, nc),
         stratification=stratification(meter),
