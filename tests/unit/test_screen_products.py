@@ -11,6 +11,9 @@ diameters and densities by id, independently of ``scenario.screen_products``:
   IAPWS-95), a dry case's None;
 - the Fe grade by class of each product is Σ m_i Fe(ρ_i)/Σ m_i with Fe(ρ_i) from
   ``materials.OreMix`` (relative 1e-12); a class a product lacks has None, not 0;
+- the feed's target per class is N p_k particles and N p_k E[ρ] π/6 E[d³ | k] of mass, N the
+  case's count (the rate would feed more by the end); the feed is short of it in a crowded
+  region, the coarse class more than the fines, and says so (``FeedShortfallWarning``);
 - η and the partition per class (fraction of those that left that went to the oversize) are
   the ledger's masses (relative 1e-12), and the fitted d50 lies between the sizes of the two
   classes between which the partition crosses 0.5.
@@ -21,6 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+import warnings
 
 import numpy as np
 import pytest
@@ -93,7 +97,10 @@ def products(tmp_path_factory):
     from sonoscreen.scenario.screen import run
 
     folder = tmp_path_factory.mktemp("products") / "run"
-    rec = run(_case(), out=folder)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rec = run(_case(), out=folder)
+    assert not caught, [str(w.message) for w in caught]  # nothing short, nothing else
     ck = read_checkpoint(latest_checkpoint(folder / "checkpoints"))
     assert int(ck["step"]) == rec.step
     meter = np.load(folder / "checkpoints" / f"meter_{rec.step:012d}.npz")
@@ -213,3 +220,51 @@ def test_efficiency_and_partition_from_the_ledger(products):
     i = cross[0]
     assert s[i] <= p.d50 <= s[i + 1]
     assert rec.summary()["d50"] == p.d50
+
+
+def _target_mass(n: float, p: float, lower: float, upper: float, rho_mean: float) -> float:
+    """N p E[ρ] π/6 E[d³] [kg] for diameters uniform in [lower, upper] [m]."""
+    cube = lower**3 if upper == lower else (upper**4 - lower**4) / (4.0 * (upper - lower))
+    return n * p * rho_mean * math.pi / 6.0 * cube
+
+
+def test_the_feed_reaches_its_target(products):
+    """40 spheres by number 0.6/0.4 (the rate, 0.05 kg/s over 0.2 s, would feed more): the
+    targets are 24 and 16 spheres of uniform density mean 3850 kg/m³, and all 40 were fed,
+    each class within the draw's scatter (no warning: the fixture caught none)."""
+    rec, led = products
+    feed = rec.feed
+    assert feed["target_number"] == pytest.approx([24.0, 16.0], rel=1e-12)
+    want = [_target_mass(40, 0.6, 2e-3, 2.2e-3, 3850.0), _target_mass(40, 0.4, 5e-3, 5e-3, 3850.0)]
+    assert feed["target_mass"] == pytest.approx(want, rel=1e-12)
+    assert feed["fed_number"] == [int((led["cls"] == k).sum()) for k in (0, 1)]
+    assert sum(feed["fed_number"]) == 40 and feed["short"] == [False, False]
+    assert feed["fed_mass"] == [rec.ledger[str(k)]["fed_mass"] for k in (0, 1)]
+    assert feed["duration"] == pytest.approx(sum(want) / 0.05, rel=1e-12)
+    assert rec.summary()["feed"] == rec.to_dict()["feed"]
+
+
+def test_a_crowded_feed_region_falls_short_and_warns():
+    """The same deck fed 100 spheres at once into a region that holds a few of them (x 3-12,
+    z 4-11 mm), 3 tries per sphere, for 0.05 s: the feed falls short, the 5 mm class more than
+    the 2 mm one (a sphere that finds no place is dropped and the next event draws afresh),
+    and the run warns naming the class."""
+    from sonoscreen.scenario.screen import run
+    from sonoscreen.scenario.screen_products import FeedShortfallWarning
+
+    text = CASE.split("[pulp]")[0]
+    for old, new in (('region_hi = ["20 mm", "17 mm", "15 mm"]',
+                      'region_hi = ["12 mm", "17 mm", "11 mm"]\nattempts = 3'),
+                     ('count = 40\nmass_rate = "0.05 kg/s"', "count = 100"),
+                     ('duration = "0.2 s"', 'duration = "0.05 s"')):  # fmt: skip
+        assert old in text
+        text = text.replace(old, new)
+    with pytest.warns(FeedShortfallWarning, match=r"feed short: .*class 1 \(5000-5000 um\)"):
+        rec = run(_case(text))
+    feed = rec.feed
+    assert feed["target_number"] == pytest.approx([60.0, 40.0], rel=1e-12)
+    assert feed["duration"] is None  # all at once
+    assert feed["short"][1]
+    got = np.array(feed["fed_mass"]) / np.array(feed["target_mass"])
+    assert got[1] < got[0] < 1.0
+    assert feed["target_mass"][1] - feed["fed_mass"][1] > feed["tolerance_mass"][1] > 0

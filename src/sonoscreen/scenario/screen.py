@@ -8,6 +8,9 @@ and what was discharged past its end (``oversize``) make the products. The recor
   the system (by the identity of the particles, ``dem.population.Ledger.check``); of those in
   the system, ``through`` went through the deck and are still falling to the sink;
 - the fraction of each class fed that passed (number and mass);
+- the feed's target mass and number per class by the end of the run beside what it fed
+  (``feed``, ``scenario.screen_products.feed_account``): a class short beyond the random draw's
+  scatter raises a ``FeedShortfallWarning`` (a crowded feed region favours the fines);
 - the products as ``screening.streams.Stream`` (``scenario.screen_products``: mean mass flows
   over the simulated time [kg/s], the water of a wet screen split as its input says, Fe by class
   from each particle's density through ``materials.OreMix``, None where unknown), the study's
@@ -47,7 +50,7 @@ from sonoscreen.config.screen import ScreenCase
 from sonoscreen.errors import InputError
 from sonoscreen.records import Record
 from sonoscreen.scenario.screen_build import SINKS, ScreenSetup, build
-from sonoscreen.scenario.screen_products import streams
+from sonoscreen.scenario.screen_products import feed_account, streams, warn_shortfall
 
 Progress = Callable[[int, int], None]
 
@@ -61,6 +64,8 @@ class ScreenRun(Record):
     time_step: float  #: [s]
     class_diameters: list  #: mean diameter fed per class [m]
     ledger: dict  #: per class (and "all"): numbers and masses [kg]
+    #: the feed's target per class beside what it fed (``screen_products.feed_account``)
+    feed: dict
     fraction_passed: list  #: per class, undersize / fed by number [-]
     fraction_passed_mass: list  #: per class, by mass [-]
     efficiency: float | None  #: η [-] (None without undersize-sized particles fed)
@@ -97,7 +102,7 @@ class ScreenRun(Record):
     def summary(self) -> dict[str, Any]:
         """What ``sonoscreen screen --json`` prints besides the inputs."""
         d = self.to_dict()
-        keep = ("step", "time", "time_step", "class_diameters", "ledger", "fraction_passed",
+        keep = ("step", "time", "time_step", "class_diameters", "ledger", "feed", "fraction_passed",
                 "fraction_passed_mass", "efficiency", "efficiency_through", "oversize_passed",
                 "kick", "speed")  # fmt: skip
         out = {k: d[k] for k in keep}
@@ -288,12 +293,15 @@ def measure(case, setup, ctx, meter, wall, setup_seconds, first_step) -> ScreenR
         else (None, None, None, False)
     )
     speed = measure_speed(ctx, meter, wall, setup_seconds, first_step)
+    feed = feed_account(case, setup, ledger, ctx.time)
+    warn_shortfall(case, feed)
     return ScreenRun(
         step=ctx.step,
         time=ctx.time,
         time_step=ctx.dt,
         class_diameters=diam,
         ledger=ledger,
+        feed=feed,
         fraction_passed=frac,
         fraction_passed_mass=frac_m,
         efficiency=eta,

@@ -8,8 +8,10 @@ x = ``walls.back_x`` (``dem.geometry.Plane``), all on the deck's wall-geometry k
 - a feed with a total (``mass`` or ``count``) at a ``mass_rate`` becomes one count feed per
   population event, each of the particles due by then (batches of rate × interval × dt / m̄,
   m̄ the mean particle mass of the feed's distribution; a mass is fed as round(M/m̄) particles,
-  as LIGGGHTS's ``insert/rate/region``); a batch the region cannot take at once waits for the
-  next event; a ``mass_rate`` alone is one rate feed; a total alone one count feed at step 0;
+  as LIGGGHTS's ``insert/rate/region``); what of a batch the region cannot take at once waits
+  for the next event (the sphere that found no place is dropped and the next event draws
+  afresh: a crowded region favours the fines, ``screen_products.feed_account`` measures it);
+  a ``mass_rate`` alone is one rate feed; a total alone one count feed at step 0;
 - the engine needs a particle to start with: the run starts with the feed's first particle
   (drawn from its distribution, seeded) at the centre of the feed region, with the feed's
   velocity; it is one of the total (the first batch is one smaller) and is in the ledger as

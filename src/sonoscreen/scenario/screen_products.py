@@ -5,7 +5,12 @@
   the simulated time, the water of a wet screen (``product_water``: the case's water flow, split
   by ``pulp.water_to_oversize`` as the prescribed drainage field splits it) and the Fe grade by
   class from each particle's density (``class_grade``, through the case's ``ore_of``), None
-  where a class is absent from a product or a density lies outside the ore's range.
+  where a class is absent from a product or a density lies outside the ore's range;
+- ``feed_account``: the feed's target mass and number per class by the end of the run beside
+  what it fed, and which classes fell short beyond the scatter of the random draw; a sphere the
+  feed region cannot place is dropped and the next event draws afresh (``dem.population``), so
+  a crowded region feeds fewer of the coarse classes: ``warn_shortfall`` says so
+  (``FeedShortfallWarning``, raised at the end of the run, from ``scenario.screen.run``).
 """
 
 from __future__ import annotations
@@ -88,3 +93,99 @@ def streams(case, deck, meter, led, duration):
         fe = [ore.gangue_fe if g is None else g for g in grades[name]]
         out.append(Stream(bounds, solids, fe, water=w, name=name, ore=ore))
     return out[0], out[1], grades, known
+
+
+#: A class is short when its fed mass falls below its target by more than this many standard
+#: deviations of the mass that the feed's random draws give (plus one particle).
+SHORTFALL_SIGMAS = 3.0
+
+
+class FeedShortfallWarning(UserWarning):
+    """A size class was fed less than its share of the feed's mass: a sphere the feed region
+    cannot place is dropped and the next event draws afresh, so a crowded region favours the
+    fines."""
+
+
+def _moment(c, n: int) -> float:
+    """E[d^n] [m^n] of a diameter uniform in [lower, upper] (``config.screen`` class ``c``)."""
+    a, b = c.lower, c.upper
+    return a**n if b == a else (b ** (n + 1) - a ** (n + 1)) / ((n + 1) * (b - a))
+
+
+def _density_moments(density) -> tuple[float, float]:
+    """(E[ρ] [kg/m³], E[ρ²] [kg²/m⁶]) of the feed's density model (``config.screen``)."""
+    if density.kind == "uniform":
+        lo, hi = density.low, density.high
+        return 0.5 * (lo + hi), (lo * lo + lo * hi + hi * hi) / 3.0
+    w = np.asarray(density.weights, float) / math.fsum(density.weights)
+    v = np.asarray(density.values, float)
+    return float(w @ v), float(w @ v**2)
+
+
+def feed_account(case, setup, ledger: dict, duration: float) -> dict:
+    """What the feed was to feed per class by the end of the run and what it fed (``ledger``:
+    ``screen._ledger``'s rows), in the case's class order.
+
+    The target mass M = ṁ T_f, T_f = min(``duration``, M_total/ṁ) the feed's duration
+    (``feed.mass_rate`` ṁ; M_total = the build's particle total × m̄, m̄ the mean particle
+    mass), or M_total fed at once without a rate, or ṁ × ``duration`` without a total. Class k
+    is to get M w_k (w_k its mass fraction: the number fractions p_k × E[d³ | k], normalised)
+    and N p_k particles, N = M/m̄. The fed mass S_k of N draws scatters with variance
+    N (p_k E[m² | k] − p_k² E[m | k]²) (the multinomial draw of classes, each particle's
+    diameter and density independent; m = ρ π d³/6); the class is ``short`` when
+    M w_k − S_k > ``SHORTFALL_SIGMAS`` σ_k + the mass of its largest particle (the count is
+    whole). Fields: ``target_mass`` [kg], ``target_number``, ``fed_mass`` [kg], ``fed_number``,
+    ``tolerance_mass`` [kg], ``short`` (per class), ``duration`` T_f [s] (None: all at once)."""
+    f = case.feed
+    m_bar = setup.mean_mass
+    total = None if setup.fed_target is None else setup.fed_target * m_bar
+    if f.mass_rate is None:
+        mass, t_feed = total, None
+    else:
+        mass = f.mass_rate * duration if total is None else min(f.mass_rate * duration, total)
+        t_feed = mass / f.mass_rate
+    p = np.asarray(setup.class_probabilities, float)
+    rho1, rho2 = _density_moments(f.density)
+    c6 = math.pi / 6.0
+    m1 = np.array([rho1 * c6 * _moment(c, 3) for c in f.classes])  # E[m | k]
+    m2 = np.array([rho2 * c6**2 * _moment(c, 6) for c in f.classes])  # E[m² | k]
+    w = p * m1 / float(p @ m1)
+    n = mass / m_bar
+    sigma = np.sqrt(np.maximum(n * (p * m2 - p**2 * m1**2), 0.0))
+    rho_max = f.density.high if f.density.kind == "uniform" else max(f.density.values)
+    largest = np.array([rho_max * c6 * c.upper**3 for c in f.classes])
+    tol = SHORTFALL_SIGMAS * sigma + largest
+    fed = np.array([ledger[str(k)]["fed_mass"] for k in range(len(f.classes))])
+    target = mass * w
+    return {
+        "target_mass": target.tolist(),
+        "target_number": (n * p).tolist(),
+        "fed_mass": fed.tolist(),
+        "fed_number": [ledger[str(k)]["fed_number"] for k in range(len(f.classes))],
+        "tolerance_mass": tol.tolist(),
+        "short": [bool(x) for x in target - fed > tol],
+        "duration": t_feed,
+    }
+
+
+def warn_shortfall(case, feed: dict) -> None:
+    """One ``FeedShortfallWarning`` naming the classes ``feed_account`` found short."""
+    import warnings
+
+    short = [k for k, s in enumerate(feed["short"]) if s]
+    if not short:
+        return
+    parts = []
+    for k in short:
+        c, got, want = case.feed.classes[k], feed["fed_mass"][k], feed["target_mass"][k]
+        parts.append(f"class {k} ({1e6 * c.lower:.4g}-{1e6 * c.upper:.4g} um) {1e3 * got:.4g} g "
+                     f"of {1e3 * want:.4g} g ({100 * got / want:.3g} %)")  # fmt: skip
+    warnings.warn(
+        f"feed short: {'; '.join(parts)}, beyond {SHORTFALL_SIGMAS:g} standard deviations of "
+        "the random draw plus one particle: the feed region could not place the spheres due "
+        "(one that finds no place is dropped and the next event draws afresh, which favours "
+        "the fines); enlarge feed.region_lo/region_hi, lower feed.mass_rate or raise "
+        "feed.attempts",
+        FeedShortfallWarning,
+        stacklevel=4,
+    )
