@@ -108,6 +108,25 @@ def _bad(change: dict) -> str:
         ({"time_step": "2e-4 s"}, "time_step", "Rayleigh"),
         ({"feed.region_lo": ["12 mm", "6 mm", "-10 mm"]}, "feed.region_lo", "from the deck"),
         ({"feed.region_lo": ["12 mm", "-6 mm", "4 mm"]}, "feed.region_lo", "side walls"),
+        (
+            {
+                "feed.region_lo": ["400 mm", "6 mm", "4 mm"],
+                "feed.region_hi": ["430 mm", "95 mm", "30 mm"],
+            },
+            "feed.region_lo",
+            "x (down the slope) = 0.4 m: the feed region is not over the deck; allowed range "
+            "[0, 0.290744] m",
+        ),
+        (
+            {"feed.region_hi": ["300 mm", "95 mm", "30 mm"]},
+            "feed.region_hi",
+            "x (down the slope) = 0.3 m: the feed region is not over the deck",
+        ),
+        (
+            {"walls.sides": False, "feed.region_hi": ["60 mm", "110 mm", "30 mm"]},
+            "feed.region_hi",
+            "y (across) = 0.11 m: the feed region is not over the deck; allowed range [0, 0.101]",
+        ),
         ({"sinks.oversize_x": "100 mm"}, "sinks.oversize_x", "discharge end"),
         ({"vibration.throw_angle": "100 deg"}, "vibration.throw_angle", "allowed range"),
     ],

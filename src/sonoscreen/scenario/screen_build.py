@@ -137,6 +137,17 @@ def _check_geometry(case: ScreenCase, deck, r_max: float) -> None:
             "feed.region_lo", f"x = {lo[0]:g} m is behind the back wall x = "
             f"{case.walls.back_x:g} m"
         )  # fmt: skip
+    end = d.length * math.cos(d.angle)  # the deck's top surface spans 0 <= x <= end
+    for key, x, a in (("region_lo", lo, 0), ("region_hi", hi, 0), ("region_lo", lo, 1),
+                      ("region_hi", hi, 1)):  # fmt: skip
+        top = end if a == 0 else d.width
+        if not 0.0 <= x[a] <= top:
+            what = "x (down the slope)" if a == 0 else "y (across)"
+            raise InputError(
+                f"feed.{key}", f"{what} = {x[a]:g} m: the feed region is not over the deck; "
+                f"allowed range [0, {top:.6g}] m (the deck's "
+                f"{'length × cos(angle)' if a == 0 else 'width'})"
+            )  # fmt: skip
     _, _, n = _frame(deck)
     centres = np.array([[x, 0.0, lo[2] + r_max] for x in (lo[0] + r_max, hi[0] - r_max)])
     clear = (centres - np.asarray(deck.origin)) @ n  # of the lowest centres, from the deck top
