@@ -268,3 +268,44 @@ def test_a_crowded_feed_region_falls_short_and_warns():
     got = np.array(feed["fed_mass"]) / np.array(feed["target_mass"])
     assert got[1] < got[0] < 1.0
     assert feed["target_mass"][1] - feed["fed_mass"][1] > feed["tolerance_mass"][1] > 0
+
+
+TABLE = """# top_um = 6000
+sieve_um,mass_t_h,fe_pct
+5000,1.0,40
+3000,2.0,45
+2000,3.0,50
+0,4.0,55
+"""
+
+
+def _table_case(tmp_path, classes: str, fraction: bool = False):
+    path = tmp_path / "feed.csv"
+    path.write_text(TABLE)
+    text = CASE.split("[pulp]")[0].replace('basis = "number"\n', f'stream = "{path}"\n')
+    old = text[text.index("classes = [") : text.index("]\ndensity") + 2]
+    return text.replace(old, f"classes = [{classes}]\n")
+
+
+def test_the_feed_takes_its_class_fractions_from_a_size_table(tmp_path):
+    """``feed.stream``: each class gets the table's mass between its lower and upper size, on
+    the cumulative curve linear in log size between sieves (6000/5000/3000/2000/0 um holding
+    1, 2, 3, 4 t/h: 40 % passes 2 mm, 70 % 3 mm, 90 % 5 mm), normalised over the classes,
+    by mass; a class outside the table or a fraction beside it is refused, naming it."""
+    from sonoscreen.config import ConfigError
+    from sonoscreen.errors import InputError
+    from sonoscreen.scenario.screen_build import build
+
+    classes = '{ lower = "2 mm", upper = "2.2 mm" }, { lower = "4.5 mm", upper = "5 mm" }'
+    setup = build(_case(_table_case(tmp_path, classes)))
+    fine = 0.3 * math.log(2.2 / 2.0) / math.log(3.0 / 2.0)
+    coarse = 0.9 - (0.7 + 0.2 * math.log(4.5 / 3.0) / math.log(5.0 / 3.0))
+    feed = setup.system.population.feeds[0]
+    assert feed.basis == "mass"
+    got = [c.fraction for c in feed.classes]
+    assert got == pytest.approx([fine / (fine + coarse), coarse / (fine + coarse)], rel=1e-12)
+    with pytest.raises(InputError, match=r"feed\.classes\[1\]: .*allowed range \[0, 6000\] um"):
+        build(_case(_table_case(tmp_path, classes.replace("4.5 mm", "6.5 mm").replace(
+            '"5 mm"', '"7 mm"'))))  # fmt: skip
+    with pytest.raises(ConfigError, match=r"classes\[0\]\.fraction: not used with feed\.stream"):
+        _case(_table_case(tmp_path, classes.replace('"2.2 mm" }', '"2.2 mm", fraction = 1 }')))

@@ -136,11 +136,12 @@ class PatchModel(ConfigModel):
 
 
 class SizeClassModel(ConfigModel):
-    """Diameters uniform in [lower, upper] (equal: one size); ``fraction`` of the feed."""
+    """Diameters uniform in [lower, upper] (equal: one size); ``fraction`` of the feed (none
+    with ``feed.stream``: the size table gives it)."""
 
     lower: Length
     upper: Length
-    fraction: float = Field(gt=0.0)
+    fraction: float | None = Field(default=None, gt=0.0)
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -203,11 +204,24 @@ class FeedModel(ConfigModel):
     #: the gangue of the ore's Fe by density (``materials.OreMix``; default quartz, 2.65 g/cm³):
     #: the study's 2.0-4.2 g/cm³ need a lighter one, e.g. its lightest grain's 2.0 g/cm³
     gangue_density: Density | None = None
+    #: a size table (CSV or Excel, ``screening.tables.read_size_table``) whose mass between
+    #: each class's lower and upper gives the class's fraction (by mass); None: ``fraction``
+    stream: str | None = None
 
     @model_validator(mode="after")
     def _amount(self):
         if self.mass is not None and self.count is not None:
             raise ValueError("give mass or count, not both")
+        for k, c in enumerate(self.classes):
+            if self.stream is None and c.fraction is None:
+                raise ValueError(f"classes[{k}].fraction: required (or give feed.stream)")
+            if self.stream is not None and c.fraction is not None:
+                raise ValueError(
+                    f"classes[{k}].fraction: not used with feed.stream (the size table gives "
+                    "each class's mass fraction)"
+                )
+        if self.stream is not None and self.basis != "mass":
+            raise ValueError(f"basis = {self.basis!r}: a size table is by mass; allowed 'mass'")
         if (self.region_lo is None) != (self.region_hi is None):
             raise ValueError("give both region_lo and region_hi")
         if self.region_lo is None:

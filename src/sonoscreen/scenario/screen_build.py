@@ -111,7 +111,11 @@ def feed_template(case: ScreenCase, lo=None, hi=None):
         if f.density.kind == "uniform"
         else DiscreteDensity(tuple(f.density.values), tuple(f.density.weights))
     )
-    classes = tuple(SizeClass(c.lower, c.upper, c.fraction) for c in f.classes)
+    from sonoscreen.scenario.screen_products import class_fractions
+
+    fractions = class_fractions(case)
+    classes = tuple(SizeClass(c.lower, c.upper, w) for c, w in zip(f.classes, fractions,
+                                                                    strict=True))  # fmt: skip
     lo = f.region_lo if lo is None else lo
     hi = f.region_hi if hi is None else hi
     return Feed(tuple(lo), tuple(hi), classes, rho, count=1, basis=f.basis,

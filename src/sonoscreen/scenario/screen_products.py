@@ -1,4 +1,4 @@
-"""The products of a screen run (``scenario.screen``), from its ledger.
+"""The feed and the products of a screen run (``scenario.screen``), from its case and ledger.
 
 - ``streams``: the undersize and the oversize as ``screening.streams.Stream``s by size class
   (coarse to fine; bounds from ``screen_build.class_bounds``): the solids' mean mass flow over
@@ -6,6 +6,7 @@
   by ``pulp.water_to_oversize`` as the prescribed drainage field splits it) and the Fe grade by
   class from each particle's density (``class_grade``, through the case's ``ore_of``), None
   where a class is absent from a product or a density lies outside the ore's range;
+- ``class_fractions``: the feed's class fractions, given, or from a size table (``feed.stream``);
 - ``feed_account``: the feed's target mass and number per class by the end of the run beside
   what it fed, and which classes fell short beyond the scatter of the random draw; a sphere the
   feed region cannot place is dropped and the next event draws afresh (``dem.population``), so
@@ -93,6 +94,40 @@ def streams(case, deck, meter, led, duration):
         fe = [ore.gangue_fe if g is None else g for g in grades[name]]
         out.append(Stream(bounds, solids, fe, water=w, name=name, ore=ore))
     return out[0], out[1], grades, known
+
+
+def class_fractions(case) -> list[float]:
+    """The feed's class fractions: ``fraction`` of each class, or with ``feed.stream`` the
+    mass of the size table between each class's lower and upper size (``Stream.passing_at``:
+    the cumulative curve linear in log size between sieves, linear in size in the pan), as a
+    fraction of the classes' sum (mass basis). ``InputError`` naming ``feed.classes[k]`` for
+    a class outside the table's sizes or with no mass in it, or classes that overlap."""
+    f = case.feed
+    if f.stream is None:
+        return [c.fraction for c in f.classes]
+    from sonoscreen.errors import InputError
+    from sonoscreen.screening.tables import read_size_table
+
+    table = read_size_table(f.stream, ore=ore_of(case), name="feed.stream")
+    top, bottom = float(table.bounds[0]), float(table.bounds[-1])
+    if class_bounds(f.classes) is None:
+        raise InputError("feed.classes", "overlap: a size table's mass is shared by classes "
+                         "that do not")  # fmt: skip
+    out = []
+    for k, c in enumerate(f.classes):
+        if not bottom <= c.lower < c.upper <= top:
+            raise InputError(
+                f"feed.classes[{k}]", f"{1e6 * c.lower:g}-{1e6 * c.upper:g} um: with "
+                f"feed.stream a class needs lower < upper within the table's sizes; allowed "
+                f"range [{1e6 * bottom:g}, {1e6 * top:g}] um ({f.stream})"
+            )  # fmt: skip
+        w = table.passing_at(c.upper) - table.passing_at(c.lower)
+        if not w > 0.0:
+            raise InputError(f"feed.classes[{k}]", f"{1e6 * c.lower:g}-{1e6 * c.upper:g} um "
+                             f"holds no mass of {f.stream}")  # fmt: skip
+        out.append(w)
+    total = math.fsum(out)
+    return [w / total for w in out]
 
 
 #: A class is short when its fed mass falls below its target by more than this many standard
