@@ -63,3 +63,28 @@ def test_bad_input_exits_2_with_one_line(tmp_path):
     assert res.returncode == 2, res.stderr
     assert "deck" in res.stderr and "leaves no web" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+def test_a_relative_feed_stream_is_read_beside_the_case(tmp_path, monkeypatch):
+    """``feed.stream = "feed.csv"`` names the table beside the case file, whatever the working
+    directory (as ``sonoscreen run``'s ``dem_rates``): a class outside the table's sizes is
+    refused naming feed.stream and the table found there, before anything runs."""
+    sub = tmp_path / "cases"
+    sub.mkdir()
+    (sub / "feed.csv").write_text("# top_um = 6000\nsieve_um,mass_t_h,fe_pct\n"
+                                  "3000,1.0,40\n0,3.0,50\n")  # fmt: skip
+    text = SHORT.read_text().replace('basis = "number"', 'basis = "mass"\nstream = "feed.csv"')
+    text = text.replace(", fraction = 0.7 }", " }").replace(", fraction = 0.3 }", " }")
+    text = text.replace('lower = "2 mm", upper = "2 mm"', 'lower = "2 mm", upper = "2.5 mm"')
+    text = text.replace('lower = "5 mm", upper = "5 mm"', 'lower = "7 mm", upper = "7.5 mm"')
+    case = sub / "case.toml"
+    case.write_text(text)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    res = runner.invoke(app, ["screen", "../cases/case.toml", "--out", "o"])
+    assert isinstance(res.exception, InputError), res.output
+    msg = str(res.exception)
+    assert msg.startswith("feed.classes[1]") and "feed.stream" in msg, msg
+    assert "allowed range [0, 6000] um (../cases/feed.csv)" in msg, msg
+    assert not (elsewhere / "o").exists()

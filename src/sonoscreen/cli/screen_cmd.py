@@ -23,6 +23,21 @@ from sonoscreen.cli import app
 from sonoscreen.cli.output import JSON_OPTION_HELP, print_json, print_tables, table
 
 
+def _print_warnings(err, caught) -> None:
+    """One line each: what the build or the run found and what to change."""
+    for w in caught:
+        err.print(f"[yellow]warning[/]: {escape(str(w.message))}", soft_wrap=True)
+
+
+def _stream_beside_case(case, case_file):
+    """A relative ``feed.stream`` of a case file is read beside the file."""
+    stream = case.feed.stream
+    if stream is None or Path(stream).is_absolute():
+        return case
+    feed = case.feed.model_copy(update={"stream": str(Path(case_file).parent / stream)})
+    return case.model_copy(update={"feed": feed})
+
+
 def _bar(console):
     """A rich progress bar and the ``progress(step, total)`` callback that drives it."""
     from sonoscreen.io.progress import progress_bar
@@ -71,20 +86,22 @@ def screen(
         raise InputError("--resume", "needs --out, the folder of the run to continue")
     if threads is not None and threads < 1:
         raise InputError("--threads", f"{threads} is not >= 1")
-    case = load_toml(case_file, ScreenCase)
+    case = _stream_beside_case(load_toml(case_file, ScreenCase), case_file)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         setup = build_case(case)
-    for w in caught:  # one line each: what the build found and what to change
-        err.print(f"[yellow]warning[/]: {escape(str(w.message))}", soft_wrap=True)
+    _print_warnings(err, caught)
     out = None if target is None else Path(out_dir)
     if target is not None and not resume:
         target.path.mkdir(parents=True, exist_ok=True)
         write_marker(target.path, "screen", None)  # the run's folder: --resume may add to it
     bar, callback = _bar(err) if progress else (None, None)
     try:
-        with bar if bar is not None else contextlib.nullcontext():
+        with bar if bar is not None else contextlib.nullcontext(), \
+                warnings.catch_warnings(record=True) as caught:  # fmt: skip
+            warnings.simplefilter("always")
             record = run(case, callback, resume, out, stop_on_signals, threads, setup)
+        _print_warnings(err, caught)  # e.g. FeedShortfallWarning, at the end of the run
     except SimulationError as exc:
         where = f"; state in {out}/checkpoints/failed_*.h5" if out else ""
         err.print(f"[bold red]error[/]: {escape(str(exc))} (step {exc.step}{where})")
