@@ -126,6 +126,32 @@ def test_a_run_failure_keeps_its_exit_code():
         app.registered_commands.pop()
 
 
+def test_ctrl_c_inside_an_extensions_import_exits_130(capsys):
+    """A Ctrl-C while a pybind11 extension (matplotlib's) initialises reaches main() as
+    ``ImportError("initialization failed")`` raised from the KeyboardInterrupt: exit 130 and
+    "Aborted!", not an internal error."""
+    from sonoscreen.cli import main
+
+    @app.command("_importing", hidden=True)
+    def _importing() -> None:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    try:
+        old = sys.argv
+        sys.argv = ["sonoscreen", "_importing"]
+        with pytest.raises(SystemExit) as exc:
+            main()
+        assert exc.value.code == 130
+        err = capsys.readouterr().err
+        assert "Aborted!" in err and "internal error" not in err
+    finally:
+        sys.argv = old
+        app.registered_commands.pop()
+
+
 @pytest.mark.parametrize("after", [0.3, 3.0], ids=["while-loading", "while-running"])
 def test_ctrl_c_exits_130(tmp_path, after):
     """SIGINT while the commands load (0.3 s) or during a long bubble run: exit 130 and no

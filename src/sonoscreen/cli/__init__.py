@@ -97,6 +97,9 @@ def main() -> None:
         print_error(f"{where}{exc.strerror or exc}")
         sys.exit(EXIT_OS)
     except Exception as exc:
+        if _interrupted(exc):  # Ctrl-C inside a C extension's import: "initialization failed"
+            sys.stderr.write("\nAborted!\n")
+            sys.exit(130)
         if os.environ.get(DEBUG_ENV):
             raise
         print_error(
@@ -105,3 +108,15 @@ def main() -> None:
             label="internal error",
         )
         sys.exit(EXIT_INTERNAL)
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether a KeyboardInterrupt caused ``exc`` (a Ctrl-C while numpy or numba load turns
+    into their ``ImportError``)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
