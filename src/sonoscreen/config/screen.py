@@ -48,6 +48,9 @@ class DeckModel(ConfigModel):
     shape: Literal["square", "slot"] = "square"
     slot_length: Quantity("[length]", gt=0, le=1.0, unit="m") | None = None
     slot_orientation: Literal["along", "across"] = "along"
+    #: "nearest": one contact with the deck's nearest point; "sides": four, the webs on each
+    #: side of a sphere's aperture (``dem.deck_sides``), as a sphere on an aperture's edges
+    contacts: Literal["nearest", "sides"] = "nearest"
 
     @model_validator(mode="after")
     def _web(self):

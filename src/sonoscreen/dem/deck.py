@@ -26,11 +26,12 @@ sideways into the nearest aperture.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
 
+from sonoscreen.dem.deck_sides import PIECES, side_contact
 from sonoscreen.dem.geometry import analytic_walls
 from sonoscreen.errors import InputError, check_range
 
@@ -128,7 +129,7 @@ def deck_walls(kind, params, t, x, y, z):
     normals ±v, before the cross webs); for a centre inside the solid, minus the depth to the
     nearest exterior point and the normal towards it (ties: the top first).
     """
-    if kind != WALL_DECK:
+    if kind < WALL_DECK or kind > WALL_DECK + 4:
         return analytic_walls(kind, params, t, x, y, z)
     ox, oy, oz, vx, vy, vz = deck_offset(params, t)
     rx = x - params[_ORIGIN] - ox
@@ -138,6 +139,13 @@ def deck_walls(kind, params, t, x, y, z):
     pv = rx * params[_V] + ry * params[_V + 1] + rz * params[_V + 2]
     pn = rx * params[_N] + ry * params[_N + 1] + rz * params[_N + 2]
     thick = params[_THICK]
+    if kind != WALL_DECK:  # one of the deck's four sides (``dem.deck_sides``)
+        d, cu, cv, cn = side_contact(kind - WALL_DECK, params, _AXIS_U, _AXIS_V, thick, pu, pv,
+                                     pn)  # fmt: skip
+        nx = cu * params[_U] + cv * params[_V] + cn * params[_N]
+        ny = cu * params[_U + 1] + cv * params[_V + 1] + cn * params[_N + 1]
+        nz = cu * params[_U + 2] + cv * params[_V + 2] + cn * params[_N + 2]
+        return d, nx, ny, nz, vx, vy, vz
     wu, bu = _axis(params, _AXIS_U, pu)
     wv, bv = _axis(params, _AXIS_V, pv)
     dn = pn - min(max(pn, -thick), 0.0)
@@ -283,6 +291,8 @@ class Deck:
     slot_orientation : "along" (slots along the flow, u) or "across" (along v)
     origin : (3,) [m]
     motion : the deck's ``Vibration`` (default at rest)
+    piece : 0, the whole deck as one contact (its nearest point); 1–4, one of the four sides
+        of ``sides`` (``dem.deck_sides``)
     """
 
     name: str
@@ -298,11 +308,22 @@ class Deck:
     slot_orientation: str = "along"
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
     motion: Vibration = Vibration()
+    piece: int = 0
 
-    kind = WALL_DECK
+    @property
+    def kind(self) -> int:
+        """The wall kind: ``WALL_DECK``, plus the piece of a side (``dem.deck_sides``)."""
+        return WALL_DECK + self.piece
+
+    def sides(self) -> list[Deck]:
+        """The deck as four walls, one contact each: the webs on each side of a sphere's
+        aperture (``dem.deck_sides``), so that a sphere on an aperture's edges touches them all."""
+        return [replace(self, name=f"{self.name}.{k}", piece=k) for k in PIECES]
 
     def __post_init__(self) -> None:
         f = f"deck {self.name}."
+        if self.piece not in (0, *PIECES):
+            raise InputError(f + "piece", f"{self.piece!r}; allowed: 0 (whole), 1, 2, 3, 4")
         for key in ("length", "width"):
             if getattr(self, key) != math.inf:
                 check_range(f + key, getattr(self, key), 0.0, low_open=True, unit="m")
@@ -416,3 +437,9 @@ class Deck:
     def peak_speed(self) -> float:
         """Peak speed of the deck [m/s]."""
         return self.motion.peak_speed()
+
+    @property
+    def skippable(self) -> bool:
+        """Whether ``dem.wall_near`` may skip it for particles far from it: not a side, whose
+        distance jumps at the seams (``dem.deck_sides``)."""
+        return self.piece == 0

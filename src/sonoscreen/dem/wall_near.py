@@ -11,7 +11,9 @@ of the wall: every particle evaluated) at the first pass after each rebuild or r
 whenever v |t − t_c| > δ, with δ = s/2 for a moving wall and 0 for one at rest (which is swept
 only after rebuilds). A skipped wall adds nothing (a particle that does not touch a wall gets
 no force from it and keeps a zero history), so a run with the flags is bit for bit one that
-evaluates every wall for every particle. A wall without a ``peak_speed`` is never skipped.
+evaluates every wall for every particle. A wall without a ``peak_speed``, or whose
+``skippable`` is false (its distance is not a distance function: ``dem.deck_sides``), is never
+skipped.
 
 The sweep row of a wall: [margin s + δ (with 1 % to spare) [m], peak speed v [m/s], δ [m],
 t_c [s], due (1: sweep at the next pass)].
@@ -31,7 +33,8 @@ def sweep_rows(walls, skin: float) -> np.ndarray:
     """(W, 5) sweep rows of ``walls`` for a neighbour list of skin ``skin`` [m]."""
     rows = np.zeros((len(walls), 5))
     for k, wall in enumerate(walls):
-        speed = float(wall.peak_speed()) if hasattr(wall, "peak_speed") else math.inf
+        known = hasattr(wall, "peak_speed") and getattr(wall, "skippable", True)
+        speed = float(wall.peak_speed()) if known else math.inf
         delta = 0.5 * skin if speed > 0.0 else 0.0
         if not math.isfinite(speed):  # unknown motion: never skipped
             rows[k, SWEEP_MARGIN], speed, delta = math.inf, 0.0, 0.0

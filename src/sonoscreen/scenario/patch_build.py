@@ -48,6 +48,7 @@ from sonoscreen.errors import InputError
 from sonoscreen.scenario.screen_build import (
     body_of,
     contacts_of,
+    deck_contacts,
     deck_of,
     feed_template,
     first_particle,
@@ -195,8 +196,8 @@ def build_patch(case: ScreenCase) -> PatchSetup:
 
     def system_of(fs):
         return System(state, Domain(box_lo, box_hi, (True, True, False)), materials, pairs,
-                      walls=[deck], contact_model=model, body=body, wall_geometry=deck_walls,
-                      skin=skin, dose=dose,
+                      walls=deck_contacts(case, deck), contact_model=model, body=body,
+                      wall_geometry=deck_walls, skin=skin, dose=dose,
                       population=Population(fs, sinks, interval, case.seed,
                                             refeeds=refeeds))  # fmt: skip
 

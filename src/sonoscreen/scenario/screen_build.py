@@ -74,6 +74,13 @@ def deck_of(case: ScreenCase, length: float, width: float, angle: float, origin)
         raise InputError(field.replace("deck deck.", "deck."), message) from None
 
 
+def deck_contacts(case: ScreenCase, deck) -> list:
+    """The deck's walls for the engine: itself, one contact with its nearest point
+    (``deck.contacts = "nearest"``), or its four sides, one contact each (``"sides"``:
+    ``dem.deck_sides``)."""
+    return deck.sides() if case.deck.contacts == "sides" else [deck]
+
+
 def first_particle(case: ScreenCase, template, centre):
     """The run's first particle (the engine needs one to start) as a ``ParticleState``: one
     draw of the feed's distribution (seeded by the case) at ``centre`` [m] with the feed's
@@ -404,7 +411,7 @@ def build(case: ScreenCase) -> ScreenSetup:
     margin = 4 * r_max
     lo = np.array([min(w.back_x, f.region_lo[0]) - margin, -margin, z_under - margin])
     hi = np.array([x_over + margin, d.width + margin, max(f.region_hi[2], stroke) + 0.05])
-    walls = [deck]
+    walls = deck_contacts(case, deck)
     if w.sides:
         walls += [Plane("side_y0", (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), "wall"),
                   Plane("side_yw", (0.0, d.width, 0.0), (0.0, -1.0, 0.0), "wall")]  # fmt: skip
