@@ -26,8 +26,9 @@ A, WEB = 4e-3, 1e-3
 DECKS = {
     "finite, thick, inclined": Deck("deck", "steel", 0.0301, 0.0201, 0.26, A, WEB, 0.5e-3),
     "finite, zero thickness": Deck("deck", "steel", 0.0301, 0.0201, 0.0, A, WEB),
-    "slots": Deck("deck", "steel", 0.05, 0.03, 0.1, 2e-3, 1.5e-3, 0.5e-3, shape="slot",
-                  slot_length=7e-3),  # fmt: skip
+    "slots": Deck(
+        "deck", "steel", 0.05, 0.03, 0.1, 2e-3, 1.5e-3, 0.5e-3, shape="slot", slot_length=7e-3
+    ),
     "unbounded, fine": Deck("deck", "steel", math.inf, math.inf, 0.0, 75e-6, 45e-6),
 }
 

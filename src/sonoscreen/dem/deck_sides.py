@@ -21,8 +21,9 @@ deck wherever a centre lies outside the solid (tested against ``dem.deck.deck_wa
 
 A side face on the panel's edge is no seam. A dropped contact returns ``NO_CONTACT`` as its
 distance, so a piece's distance is not a distance function across a seam: the pieces are not
-``skippable`` for ``dem.wall_near`` and are evaluated for every particle. A contact that moves across a seam passes from one piece to
-the next and starts a new tangential history there (as at a mesh's triangle edges).
+``skippable`` for ``dem.wall_near`` and are evaluated for every particle. A contact that moves
+across a seam passes from one piece to the next and starts a new tangential history there (as
+at a mesh's triangle edges).
 """
 
 from __future__ import annotations
