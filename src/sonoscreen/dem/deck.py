@@ -31,7 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numba import njit
 
-from sonoscreen.dem.deck_sides import PIECES, side_contact
+from sonoscreen.dem.deck_sides import PIECES, aperture_cell, side_contact
 from sonoscreen.dem.geometry import analytic_walls
 from sonoscreen.errors import InputError, check_range
 
@@ -108,15 +108,8 @@ def _axis(params, base, x):
 @njit(cache=True, inline="always")
 def _to_hole(params, base, x):
     """Along one lattice axis: the nearest aperture's interval minus x [m]."""
-    c = params[base]
-    p = params[base + 1]
-    h = params[base + 2]
-    n = params[base + 4]
-    i = np.floor((x - c) / p + 0.5)
-    if n < math.inf:
-        i = min(max(i, 0.0), n - 1.0)
-    hc = c + i * p
-    return min(max(x, hc - h), hc + h) - x
+    _, lo, hi = aperture_cell(params, base, x)
+    return min(max(x, lo), hi) - x
 
 
 @njit(cache=True)

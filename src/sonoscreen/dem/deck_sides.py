@@ -41,7 +41,7 @@ PIECES = (1, 2, 3, 4)
 
 
 @njit(cache=True, inline="always")
-def _cell(params, base, x):
+def aperture_cell(params, base, x):
     """The aperture cell of x along one lattice axis (its aperture's index, clipped to the
     panel) and that aperture's interval [m]."""
     c = params[base]
@@ -81,8 +81,8 @@ def side_contact(piece, params, axis_u, axis_v, thick, pu, pv, pn):
     frame (module docstring); ``axis_u``, ``axis_v`` the offsets of the lattice rows in
     ``params`` (``dem.deck``), ``thick`` t [m]. Inside the piece: minus the depth to its nearest
     exterior face, with that face's normal; a seam: ``NO_CONTACT``."""
-    iu, hu_lo, hu_hi = _cell(params, axis_u, pu)
-    iv, hv_lo, hv_hi = _cell(params, axis_v, pv)
+    iu, hu_lo, hu_hi = aperture_cell(params, axis_u, pu)
+    iv, hv_lo, hv_hi = aperture_cell(params, axis_v, pv)
     u_lo = params[axis_u + 5]
     u_hi = params[axis_u + 6]
     if piece <= 2:  # a long web: v within [lo, hi], u over the panel
