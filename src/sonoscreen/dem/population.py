@@ -64,8 +64,12 @@ class SizeClass:
 
     def mean_cube(self) -> float:
         """E[d³] of a diameter uniform in [lower, upper] [m³]."""
+        return self.mean_power(3)
+
+    def mean_power(self, n: int) -> float:
+        """E[dⁿ] of a diameter uniform in [lower, upper] [mⁿ]."""
         a, b = self.lower, self.upper
-        return a**3 if b == a else (b**4 - a**4) / (4.0 * (b - a))
+        return a**n if b == a else (b ** (n + 1) - a ** (n + 1)) / ((n + 1.0) * (b - a))
 
 
 @dataclass(frozen=True)
@@ -81,6 +85,13 @@ class UniformDensity:
 
     def mean(self) -> float:
         return 0.5 * (self.low + self.high)
+
+    def mean_square(self) -> float:
+        """E[ρ²] [kg²/m⁶]."""
+        return (self.low**2 + self.low * self.high + self.high**2) / 3.0
+
+    def largest(self) -> float:
+        return self.high
 
     def draw(self, rng, n: int) -> np.ndarray:
         return rng.uniform(self.low, self.high, n)
@@ -104,6 +115,14 @@ class DiscreteDensity:
     def mean(self) -> float:
         w = np.asarray(self.weights) / np.sum(self.weights)
         return float(np.dot(w, self.values))
+
+    def mean_square(self) -> float:
+        """E[ρ²] [kg²/m⁶]."""
+        w = np.asarray(self.weights) / np.sum(self.weights)
+        return float(np.dot(w, np.square(self.values)))
+
+    def largest(self) -> float:
+        return max(self.values)
 
     def draw(self, rng, n: int) -> np.ndarray:
         w = np.asarray(self.weights) / np.sum(self.weights)

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from sonoscreen.scenario.screen_build import class_bounds, sorted_classes
+from sonoscreen.scenario.screen_build import class_bounds, feed_template, sorted_classes
 
 
 def _fsum(a) -> float:
@@ -141,22 +141,6 @@ class FeedShortfallWarning(UserWarning):
     fines."""
 
 
-def _moment(c, n: int) -> float:
-    """E[d^n] [m^n] of a diameter uniform in [lower, upper] (``config.screen`` class ``c``)."""
-    a, b = c.lower, c.upper
-    return a**n if b == a else (b ** (n + 1) - a ** (n + 1)) / ((n + 1) * (b - a))
-
-
-def _density_moments(density) -> tuple[float, float]:
-    """(E[ρ] [kg/m³], E[ρ²] [kg²/m⁶]) of the feed's density model (``config.screen``)."""
-    if density.kind == "uniform":
-        lo, hi = density.low, density.high
-        return 0.5 * (lo + hi), (lo * lo + lo * hi + hi * hi) / 3.0
-    w = np.asarray(density.weights, float) / math.fsum(density.weights)
-    v = np.asarray(density.values, float)
-    return float(w @ v), float(w @ v**2)
-
-
 def feed_account(case, setup, ledger: dict, duration: float) -> dict:
     """What the feed was to feed per class by the end of the run and what it fed (``ledger``:
     ``screen._ledger``'s rows), in the case's class order.
@@ -180,15 +164,16 @@ def feed_account(case, setup, ledger: dict, duration: float) -> dict:
         mass = f.mass_rate * duration if total is None else min(f.mass_rate * duration, total)
         t_feed = mass / f.mass_rate
     p = np.asarray(setup.class_probabilities, float)
-    rho1, rho2 = _density_moments(f.density)
+    template = feed_template(case)  # the feed's distribution (``dem.population.Feed``)
+    rho = template.density
     c6 = math.pi / 6.0
-    m1 = np.array([rho1 * c6 * _moment(c, 3) for c in f.classes])  # E[m | k]
-    m2 = np.array([rho2 * c6**2 * _moment(c, 6) for c in f.classes])  # E[m² | k]
+    m1 = np.array([rho.mean() * c6 * c.mean_power(3) for c in template.classes])  # E[m | k]
+    m2 = np.array([rho.mean_square() * c6**2 * c.mean_power(6)
+                   for c in template.classes])  # E[m² | k]  # fmt: skip
     w = p * m1 / float(p @ m1)
     n = mass / m_bar
     sigma = np.sqrt(np.maximum(n * (p * m2 - p**2 * m1**2), 0.0))
-    rho_max = f.density.high if f.density.kind == "uniform" else max(f.density.values)
-    largest = np.array([rho_max * c6 * c.upper**3 for c in f.classes])
+    largest = np.array([rho.largest() * c6 * c.upper**3 for c in template.classes])
     tol = SHORTFALL_SIGMAS * sigma + largest
     fed = np.array([ledger[str(k)]["fed_mass"] for k in range(len(f.classes))])
     target = mass * w
