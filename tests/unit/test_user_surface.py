@@ -105,51 +105,46 @@ def _dist(requirement: str) -> str:
     return re.split(r"[\s\[<>=!~;]", requirement, maxsplit=1)[0].lower().replace("-", "_")
 
 
+def _exit_code_of(command) -> int:
+    """The exit code of ``main()`` running ``command`` as a hidden subcommand."""
+    from sonoscreen.cli import main
+
+    app.command("_probe", hidden=True)(command)
+    old = sys.argv
+    try:
+        sys.argv = ["sonoscreen", "_probe"]
+        with pytest.raises(SystemExit) as exc:
+            main()
+        return exc.value.code
+    finally:
+        sys.argv = old
+        app.registered_commands.pop()
+
+
 def test_a_run_failure_keeps_its_exit_code():
     """typer.Exit(3) (a DEM explosion) exits 3, not 0, through main()."""
     import typer
 
-    from sonoscreen.cli import main
-
-    @app.command("_exit3", hidden=True)
     def _exit3() -> None:
         raise typer.Exit(3)
 
-    try:
-        old = sys.argv
-        sys.argv = ["sonoscreen", "_exit3"]
-        with pytest.raises(SystemExit) as exc:
-            main()
-        assert exc.value.code == 3
-    finally:
-        sys.argv = old
-        app.registered_commands.pop()
+    assert _exit_code_of(_exit3) == 3
 
 
 def test_ctrl_c_inside_an_extensions_import_exits_130(capsys):
     """A Ctrl-C while a pybind11 extension (matplotlib's) initialises reaches main() as
     ``ImportError("initialization failed")`` raised from the KeyboardInterrupt: exit 130 and
     "Aborted!", not an internal error."""
-    from sonoscreen.cli import main
 
-    @app.command("_importing", hidden=True)
     def _importing() -> None:
         try:
             raise KeyboardInterrupt
         except KeyboardInterrupt as exc:
             raise ImportError("initialization failed") from exc
 
-    try:
-        old = sys.argv
-        sys.argv = ["sonoscreen", "_importing"]
-        with pytest.raises(SystemExit) as exc:
-            main()
-        assert exc.value.code == 130
-        err = capsys.readouterr().err
-        assert "Aborted!" in err and "internal error" not in err
-    finally:
-        sys.argv = old
-        app.registered_commands.pop()
+    assert _exit_code_of(_importing) == 130
+    err = capsys.readouterr().err
+    assert "Aborted!" in err and "internal error" not in err
 
 
 @pytest.mark.parametrize("after", [0.3, 3.0], ids=["while-loading", "while-running"])
